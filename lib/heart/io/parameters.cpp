@@ -1,0 +1,110 @@
+#include "heart/io/parameters.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+
+#include "heart/core/error.h"
+#include "heart/core/units.h"
+#include "heart/io/csv.h"
+#include "heart/io/files.h"
+
+namespace heart::io {
+
+ParameterSchema::ParameterSchema(std::vector<ParameterSpec> specs) : specs_(std::move(specs)) {}
+
+const ParameterSpec* ParameterSchema::find(const std::string& key) const {
+  for (const auto& s : specs_)
+    if (s.key == key) return &s;
+  return nullptr;
+}
+
+Parameters::Parameters(const ParameterSchema& schema) : schema_(&schema) {
+  for (const auto& s : schema.specs())
+    values_[s.key] = s.default_value * units::parse_unit(s.unit).to_si;
+}
+
+double Parameters::si(const std::string& key) const {
+  auto it = values_.find(key);
+  if (it == values_.end()) fail_runtime("parameter '{}' is not in the schema", key);
+  return it->second;
+}
+
+void Parameters::set_si(const std::string& key, double value) {
+  const ParameterSpec* spec = schema_->find(key);
+  if (!spec) fail_runtime("parameter '{}' is not in the schema", key);
+  const double scale = units::parse_unit(spec->unit).to_si;
+  if (value < spec->min * scale || value > spec->max * scale)
+    fail_input("parameter '{}' = {} {} is outside [{}, {}] {}", key, value / scale, spec->unit,
+               spec->min, spec->max, spec->unit);
+  values_[key] = value;
+}
+
+namespace {
+
+void flatten(const YAML::Node& node, const std::string& prefix, const std::string& source,
+             Parameters& out) {
+  for (const auto& kv : node) {
+    const std::string key = prefix + kv.first.as<std::string>();
+    const YAML::Node& value = kv.second;
+    const int line = kv.first.Mark().line + 1;
+    if (value.IsMap()) {
+      flatten(value, key + ".", source, out);
+      continue;
+    }
+    const ParameterSpec* spec = out.schema().find(key);
+    if (!spec) fail_input("{}:{}: unknown parameter '{}'", source, line, key);
+    if (!value.IsScalar())
+      fail_input("{}:{}: parameter '{}' must be a number with an optional unit", source, line, key);
+    double si = 0;
+    try {
+      si = units::parse_quantity(value.as<std::string>(), spec->unit);
+    } catch (const std::invalid_argument& e) {
+      fail_input("{}:{}: parameter '{}': {}", source, line, key, e.what());
+    }
+    try {
+      out.set_si(key, si);
+    } catch (const InputError& e) {
+      fail_input("{}:{}: {}", source, line, e.what());
+    }
+  }
+}
+
+}  // namespace
+
+Parameters parse_parameters(const std::string& yaml, const std::string& source,
+                            const ParameterSchema& schema) {
+  Parameters params(schema);
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    fail_input("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg);
+  }
+  if (root.IsNull()) return params;
+  if (!root.IsMap()) fail_input("{}: expected a map of parameters at the top level", source);
+  flatten(root, "", source, params);
+  return params;
+}
+
+Parameters read_parameters(const std::filesystem::path& path, const ParameterSchema& schema) {
+  std::ifstream in = open_input(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_parameters(text, path.string(), schema);
+}
+
+void write_parameters(const std::filesystem::path& path, const Parameters& params) {
+  YAML::Emitter out;
+  out << YAML::BeginMap;
+  for (const auto& spec : params.schema().specs()) {
+    const double v = params.si(spec.key) / units::parse_unit(spec.unit).to_si;
+    out << YAML::Key << spec.key << YAML::Value << format_number(v, 12) + " " + spec.unit;
+    if (!spec.description.empty()) out << YAML::Comment(spec.description);
+  }
+  out << YAML::EndMap;
+  std::ofstream file = open_output(path);
+  file << out.c_str() << '\n';
+  close_output(file, path);
+}
+
+}  // namespace heart::io

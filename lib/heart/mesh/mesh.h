@@ -1,0 +1,44 @@
+#pragma once
+// The mesh value types every stage exchanges. Coordinates are in metres inside the library
+// (files hold mm; heart/io converts). Arrays are stored as doubles with their component count.
+#include <Eigen/Core>
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace heart {
+
+using Points = Eigen::Matrix3Xd;
+using Triangle = std::array<int, 3>;
+using Tetrahedron = std::array<int, 4>;
+
+struct DataArray {
+  int components = 1;
+  bool integer = false;  // written as Int32 rather than Float64
+  std::vector<double> values;
+
+  std::size_t tuples() const { return components ? values.size() / components : 0; }
+};
+
+using ArrayMap = std::map<std::string, DataArray>;
+
+struct TetMesh {
+  Points points;
+  std::vector<Tetrahedron> tets;
+  ArrayMap point_data, cell_data;
+};
+
+struct SurfaceMesh {
+  Points points;
+  std::vector<Triangle> triangles;
+  ArrayMap point_data, cell_data;
+};
+
+// The array `name` with the expected number of components and tuples; InputError naming
+// `source` and the array otherwise.
+const DataArray& require_array(const ArrayMap& arrays, const std::string& name, int components,
+                               std::size_t tuples, const std::string& source);
+
+}  // namespace heart

@@ -1,0 +1,25 @@
+#pragma once
+// Small geometric operations on tetrahedral meshes shared by the stages.
+#include <vector>
+
+#include "heart/mesh/mesh.h"
+
+namespace heart {
+
+double signed_volume(const Points& x, const Tetrahedron& t);
+
+// Swaps two vertices of every negatively oriented tetrahedron.
+void orient_positively(const Points& x, std::vector<Tetrahedron>& tets);
+
+struct BoundaryFace {
+  Triangle tri;  // ordered so that its normal points out of the mesh
+  int tet;       // the tetrahedron it bounds
+};
+// Faces that belong to exactly one tetrahedron, in a deterministic order.
+std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
+
+// A surface of the given mesh triangles, with its own compact point numbering and the point
+// array mesh_point_id (index into the mesh), as surfaces.vtp files carry.
+SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles);
+
+}  // namespace heart

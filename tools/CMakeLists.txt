@@ -1,0 +1,4 @@
+foreach(tool heart-volumes heart-observe heart-phantom)
+  add_executable(${tool} ${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE heart)
+endforeach()
