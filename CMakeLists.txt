@@ -34,7 +34,9 @@ add_compile_options(-Wall -Wextra)
 add_subdirectory(lib/heart)
 add_subdirectory(tools)
 
-include(CTest)
-if(BUILD_TESTING)
+# Not CTest's BUILD_TESTING: a dependency's config leaves it OFF in the cache.
+option(HEART_TESTS "Build the test suite" ON)
+if(HEART_TESTS)
+  enable_testing()
   add_subdirectory(tests)
 endif()

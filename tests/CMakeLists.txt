@@ -1,1 +1,25 @@
+include(GoogleTest)
 
+add_library(heart_test_support STATIC support/test_support.cpp)
+target_include_directories(heart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(heart_test_support PUBLIC heart GTest::gtest GTest::gtest_main)
+target_compile_definitions(heart_test_support PUBLIC
+  HEART_TOOLS_DIR="$<TARGET_FILE_DIR:heart-volumes>")
+
+# One test program per concern, mirroring lib/heart/.
+function(heart_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE heart_test_support)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+heart_test(test_core core/test_units.cpp)
+heart_test(test_cli cli/test_output_files.cpp)
+heart_test(test_io io/test_csv.cpp io/test_parameters.cpp io/test_vtk_files.cpp
+           io/test_image_files.cpp)
+heart_test(test_image image/test_displacement_field.cpp)
+heart_test(test_mesh mesh/test_cavity.cpp mesh/test_surface_repair.cpp mesh/test_ellipsoid_shell.cpp)
+heart_test(test_observe observe/test_curve.cpp observe/test_observations.cpp)
+heart_test(test_linalg linalg/test_sparse_cholesky.cpp)
+heart_test(test_tools tools/test_heart_volumes.cpp tools/test_heart_observe.cpp)
+add_dependencies(test_tools heart-volumes heart-observe heart-phantom)
