@@ -1,0 +1,38 @@
+# Stage 4: ventricular volume curves and their observations.
+#   $(P)/fields/frame_*.mha | .nii.gz   + $(P)/mesh.vtu, $(P)/surfaces.vtp   (VOLUME_INPUT=fields)
+#   $(P)/lv/frame_*.vt[kp], $(P)/rv/frame_*.vt[kp]                      (VOLUME_INPUT=surfaces)
+#   $(P)/series.pvd + $(P)/mesh.vtu, $(P)/surfaces.vtp                   (VOLUME_INPUT=series)
+# -> $(P)/volumes/volumes.csv -> $(P)/volumes/observations.csv
+
+VOLUMES := $(P)/volumes/volumes.csv
+OBSERVATIONS := $(P)/volumes/observations.csv
+.PHONY: volumes observations
+
+FIELDS := $(sort $(wildcard $(P)/fields/frame_*.mha $(P)/fields/frame_*.nii.gz))
+LV_SURFACES := $(sort $(wildcard $(P)/lv/frame_*.vtk $(P)/lv/frame_*.vtp))
+RV_SURFACES := $(sort $(wildcard $(P)/rv/frame_*.vtk $(P)/rv/frame_*.vtp))
+
+ifeq ($(VOLUME_INPUT),fields)
+VOLUME_DEPS := $(P)/mesh.vtu $(P)/surfaces.vtp $(FIELDS)
+VOLUME_ARGS := --mesh $(P)/mesh.vtu --surfaces $(P)/surfaces.vtp --fields $(FIELDS) --period $(PERIOD)
+else ifeq ($(VOLUME_INPUT),surfaces)
+VOLUME_DEPS := $(LV_SURFACES) $(RV_SURFACES)
+VOLUME_ARGS := $(if $(LV_SURFACES),--lv $(LV_SURFACES)) $(if $(RV_SURFACES),--rv $(RV_SURFACES)) --period $(PERIOD)
+else ifeq ($(VOLUME_INPUT),series)
+VOLUME_DEPS := $(P)/mesh.vtu $(P)/surfaces.vtp $(P)/series.pvd
+VOLUME_ARGS := --mesh $(P)/mesh.vtu --surfaces $(P)/surfaces.vtp --series $(P)/series.pvd --period $(PERIOD)
+else
+$(error VOLUME_INPUT=$(VOLUME_INPUT): expected fields, surfaces or series)
+endif
+
+volumes: $(VOLUMES)
+observations: $(OBSERVATIONS)
+
+$(P)/volumes:
+	mkdir -p $@
+
+$(VOLUMES): $(VOLUME_DEPS) | $(P)/volumes
+	$(BIN)/heart-volumes $(VOLUME_ARGS) -o $@
+
+$(OBSERVATIONS): $(VOLUMES)
+	$(BIN)/heart-observe $< --period $(PERIOD) -o $@
