@@ -1,29 +1,138 @@
 // heart-phantom: synthetic patients and benchmark geometries.
+#include <Eigen/Geometry>
+#include <spdlog/spdlog.h>
+
+#include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
+#include "heart/core/error.h"
 #include "heart/core/units.h"
+#include "heart/io/csv.h"
+#include "heart/io/image_files.h"
+#include "heart/io/vtk_files.h"
+#include "heart/mesh/heart_surfaces.h"
 #include "heart/phantom/beating_sample.h"
+#include "heart/phantom/benchmarks.h"
+#include "heart/phantom/biventricular.h"
+
+namespace {
+
+Eigen::Vector3d parse_triplet(const std::string& text, char sep, const char* option) {
+  Eigen::Vector3d v;
+  std::stringstream in(text);
+  std::string item;
+  int k = 0;
+  while (std::getline(in, item, sep)) {
+    try {
+      if (k < 3) v[k] = std::stod(item);
+    } catch (const std::exception&) {
+      heart::fail_input("{} '{}': '{}' is not a number", option, text, item);
+    }
+    ++k;
+  }
+  if (k == 1) return Eigen::Vector3d::Constant(v[0]);
+  if (k != 3) heart::fail_input("{} '{}': expected one or three numbers", option, text);
+  return v;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   heart::cli::Tool tool(
       "heart-phantom",
-      "Synthetic test patients. --beating writes a two-chamber heart beating by an analytic\n"
-      "affine motion (cavity volumes known exactly), as the inputs heart-volumes takes: the\n"
-      "end-diastolic mesh.vtu + surfaces.vtp, a displacement field per frame, per-frame\n"
-      "endocardial surfaces, a .pvd series of deformed meshes, and truth.csv.",
+      "Synthetic patients and benchmark geometries.\n"
+      "Default: a labelled image of an analytic biventricular heart (0 background, 1\n"
+      "myocardium, 2 LV pool, 3 RV pool; --labels to change), LV 10 mm and RV 4 mm walls, the\n"
+      "RV wrapping the LV, a basal cap pierced by four valve channels. Its exact cavity volumes\n"
+      "(valve channels included) go to stderr and, with --volumes, to a CSV.\n"
+      "--land-ellipsoid: the Land et al. 2015 truncated ellipsoid as mesh.vtu + surfaces.vtp.\n"
+      "--slab LxWxH: a box of tetrahedra with a uniform fibre (for Eikonal checks).\n"
+      "--beating DIR: a two-chamber heart beating by an analytic affine motion (cavity volumes\n"
+      "known exactly), as the inputs heart-volumes takes.",
+      "  heart-phantom -o phantom.mha --voxel 1\n"
+      "  heart-phantom -o cine.nii.gz --voxel 1.5,1.5,8 --rotate 20 --volumes volumes.csv\n"
+      "  heart-phantom --land-ellipsoid --resolution 2 -o land.vtu --surfaces land_surfaces.vtp\n"
+      "  heart-phantom --slab 20x7x3 --spacing 0.5 --fibre 1,0,0 -o slab.vtu\n"
       "  heart-phantom --beating sample/ --frames 30 --period 0.93");
   auto& app = tool.app();
-  std::string folder;
+  std::string output, surfaces, beating, slab, voxel = "1", labels_text, volumes_path;
+  std::string fibre = "1,0,0";
+  bool land = false;
+  int resolution = 1;
+  double spacing_mm = 0.5, scale = 1, rotate_deg = 0;
   heart::phantom::BeatingSampleOptions o;
-  double spacing_mm = o.field_spacing / heart::units::mm;
-  app.add_option("--beating", folder, "Folder to write the beating sample into")->required();
-  app.add_option("--frames", o.frames, "Frames over one beat")->capture_default_str();
-  app.add_option("--period", o.period, "Heart period in s")->capture_default_str();
-  app.add_option("--field-spacing", spacing_mm, "Voxel size of the fields in mm")
+  double field_spacing_mm = o.field_spacing / heart::units::mm;
+  app.add_option("-o,--output", output, "Image (.mha, .nii.gz) or mesh (.vtu) to write");
+  app.add_option("--voxel", voxel, "Voxel size in mm: one value or x,y,z")->capture_default_str();
+  app.add_option("--scale", scale, "Scale factor on every length of the heart")->capture_default_str();
+  app.add_option("--rotate", rotate_deg, "Rotate the image grid by this angle (deg) about (1,1,1)");
+  app.add_option("--labels", labels_text, "Label values, e.g. myo=1,lv=2,rv=3");
+  app.add_option("--volumes", volumes_path, "CSV of the exact cavity and wall volumes");
+  app.add_flag("--land-ellipsoid", land, "Write the Land 2015 truncated ellipsoid mesh");
+  app.add_option("--resolution", resolution, "Land ellipsoid: N layers through the wall")
       ->capture_default_str();
-  app.add_option("--field-format", o.field_extension, "Field files: .mha, .nii or .nii.gz")
+  app.add_option("--surfaces", surfaces, "Land ellipsoid: surfaces.vtp to write");
+  app.add_option("--slab", slab, "Write a slab of LxWxH mm");
+  app.add_option("--spacing", spacing_mm, "Slab: grid spacing in mm")->capture_default_str();
+  app.add_option("--fibre", fibre, "Slab: fibre direction x,y,z")->capture_default_str();
+  app.add_option("--beating", beating, "Folder to write the beating sample into");
+  app.add_option("--frames", o.frames, "Beating: frames over one beat")->capture_default_str();
+  app.add_option("--period", o.period, "Beating: heart period in s")->capture_default_str();
+  app.add_option("--field-spacing", field_spacing_mm, "Beating: voxel size of the fields in mm")
       ->capture_default_str();
+  app.add_option("--field-format", o.field_extension, "Beating: .mha, .nii or .nii.gz")
+      ->capture_default_str();
+
   return tool.run(argc, argv, [&] {
-    o.field_spacing = spacing_mm * heart::units::mm;
-    heart::phantom::write_beating_sample(folder, o);
+    using namespace heart;
+    const int modes = !beating.empty() + land + !slab.empty();
+    if (modes > 1) fail_input("choose one of --beating, --land-ellipsoid, --slab");
+    if (!beating.empty()) {
+      o.field_spacing = field_spacing_mm * units::mm;
+      phantom::write_beating_sample(beating, o);
+      return;
+    }
+    if (output.empty()) fail_input("-o/--output is required");
+    cli::OutputFiles out;
+    if (land) {
+      if (surfaces.empty()) fail_input("--land-ellipsoid needs --surfaces");
+      const auto m = phantom::land_ellipsoid(resolution);
+      io::write_tet_mesh(out.add(output), m.mesh);
+      io::write_surface(out.add(surfaces), m.surfaces);
+      spdlog::info("Land 2015 ellipsoid: {} tetrahedra, {} points", m.mesh.tets.size(),
+                   m.mesh.points.cols());
+    } else if (!slab.empty()) {
+      const Eigen::Vector3d size = parse_triplet(slab, 'x', "--slab") * units::mm;
+      const TetMesh m = phantom::slab(size, spacing_mm * units::mm, parse_triplet(fibre, ',', "--fibre"));
+      io::write_tet_mesh(out.add(output), m);
+      spdlog::info("slab: {} tetrahedra, {} points", m.tets.size(), m.points.cols());
+    } else {
+      phantom::BiventricularShape shape;
+      shape.scale = scale;
+      if (!(scale > 0)) fail_input("--scale must be positive");
+      phantom::Labels labels;
+      if (!labels_text.empty()) {
+        const HeartLabels l = parse_labels(labels_text);
+        labels = {l.myocardium, l.lv, l.rv};
+      }
+      const Eigen::Matrix3d direction =
+          Eigen::AngleAxisd(rotate_deg * M_PI / 180, Eigen::Vector3d(1, 1, 1).normalized())
+              .toRotationMatrix();
+      const Image img = phantom::biventricular_image(
+          shape, labels, parse_triplet(voxel, ',', "--voxel") * units::mm, direction);
+      io::write_image(out.add(output), img);
+      const auto v = phantom::volumes(shape);
+      spdlog::info("phantom {}x{}x{} voxels; exact volumes: LV cavity {:.1f} mL, RV cavity {:.1f} "
+                   "mL, myocardium {:.1f} mL (valve channels included in the cavities)",
+                   img.size[0], img.size[1], img.size[2], v.lv / units::mL, v.rv / units::mL,
+                   v.myocardium / units::mL);
+      if (!volumes_path.empty()) {
+        io::Table t;
+        t.add("LV_cavity_mL", {v.lv / units::mL});
+        t.add("RV_cavity_mL", {v.rv / units::mL});
+        t.add("myocardium_mL", {v.myocardium / units::mL});
+        io::write_csv(out.add(volumes_path), t);
+      }
+    }
+    out.commit();
   });
 }

@@ -13,6 +13,10 @@ add_library(heart STATIC
   io/vtk_files.cpp
   linalg/sparse_cholesky.cpp
   mesh/cavity.cpp
+  mesh/heart_mesher.cpp
+  mesh/heart_surfaces.cpp
+  mesh/label_preprocess.cpp
+  mesh/mesh_quality.cpp
   mesh/mesh.cpp
   mesh/surface_repair.cpp
   mesh/tet_mesh_ops.cpp
@@ -22,13 +26,20 @@ add_library(heart STATIC
   observe/volume_table.cpp
   phantom/beating.cpp
   phantom/beating_sample.cpp
+  phantom/benchmarks.cpp
+  phantom/biventricular.cpp
   phantom/ellipsoid.cpp
 )
+# CGAL in its own small library: its headers are slow to compile and want -frounding-math.
+add_library(heart_cgal STATIC mesh/image_mesher.cpp)
+target_include_directories(heart_cgal PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>)
+target_link_libraries(heart_cgal PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen fmt::fmt)
+
 target_include_directories(heart PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_link_libraries(heart PUBLIC
-  Eigen3::Eigen SuiteSparse::CHOLMOD
+  heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD
   ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
   yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt)
 vtk_module_autoinit(TARGETS heart MODULES ${VTK_LIBRARIES})

@@ -329,6 +329,43 @@ void write_surface(const fs::path& path, const SurfaceMesh& mesh, int legacy_ver
   }
 }
 
+void write_polylines(const fs::path& path, const PolylineSet& set) {
+  check_indices(set.lines, set.points.cols(), path);
+  vtkNew<vtkPolyData> pd;
+  pd->SetPoints(from_points(set.points));
+  vtkNew<vtkCellArray> lines;
+  for (const auto& l : set.lines) {
+    std::vector<vtkIdType> ids(l.begin(), l.end());
+    lines->InsertNextCell(static_cast<vtkIdType>(ids.size()), ids.data());
+  }
+  pd->SetLines(lines);
+  add_arrays(pd->GetPointData(), set.point_data);
+  add_arrays(pd->GetCellData(), set.cell_data);
+  add_field_data(pd);
+  vtkNew<vtkXMLPolyDataWriter> writer;
+  writer->SetInputData(pd);
+  finish_write(writer.Get(), path);
+}
+
+PolylineSet read_polylines(const fs::path& path) {
+  vtkPolyData* pd = read_xml<vtkXMLPolyDataReader>(path)->GetOutput();
+  PolylineSet out;
+  out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path));
+  vtkCellArray* lines = pd->GetLines();
+  vtkNew<vtkIdList> ids;
+  lines->InitTraversal();
+  while (lines->GetNextCell(ids)) {
+    std::vector<int> l;
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k) l.push_back(static_cast<int>(ids->GetId(k)));
+    out.lines.push_back(std::move(l));
+  }
+  if (out.lines.empty()) fail_input("{}: no polylines", path.string());
+  out.point_data = to_arrays(pd->GetPointData());
+  if (pd->GetNumberOfPolys() == 0 && pd->GetNumberOfVerts() == 0)
+    out.cell_data = to_arrays(pd->GetCellData());
+  return out;
+}
+
 std::vector<SeriesEntry> read_pvd(const fs::path& path) {
   std::ifstream in = open_input(path);
   std::stringstream buf;

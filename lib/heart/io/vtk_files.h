@@ -19,6 +19,16 @@ SurfaceMesh read_surface(const std::filesystem::path& path);
 void write_surface(const std::filesystem::path& path, const SurfaceMesh& mesh,
                    int legacy_version = 42);
 
+// Polylines (.vtp), such as valve rings: each line lists point indices, a closed one repeats
+// its first index at the end.
+struct PolylineSet {
+  Points points;
+  std::vector<std::vector<int>> lines;
+  ArrayMap point_data, cell_data;
+};
+void write_polylines(const std::filesystem::path& path, const PolylineSet& set);
+PolylineSet read_polylines(const std::filesystem::path& path);
+
 struct SeriesEntry {
   double time_s = 0;
   std::filesystem::path file;  // as resolved against the .pvd's folder

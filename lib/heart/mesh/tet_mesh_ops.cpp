@@ -70,4 +70,11 @@ SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangl
   return s;
 }
 
+SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles,
+                            const std::vector<int>& tags) {
+  SurfaceMesh s = extract_surface(mesh_points, triangles);
+  s.cell_data["tag"] = {1, true, std::vector<double>(tags.begin(), tags.end())};
+  return s;
+}
+
 }  // namespace heart

@@ -21,5 +21,8 @@ std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
 // A surface of the given mesh triangles, with its own compact point numbering and the point
 // array mesh_point_id (index into the mesh), as surfaces.vtp files carry.
 SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles);
+// The same with the cell array `tag` (one value per triangle).
+SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles,
+                            const std::vector<int>& tags);
 
 }  // namespace heart

@@ -91,11 +91,10 @@ void write_beating_sample(const fs::path& folder, const BeatingSampleOptions& o)
   }
   mesh.cell_data["region"] = region;
   std::vector<Triangle> all;
-  DataArray tag{1, true, {}};
+  std::vector<int> tags;
   for (int k = 1; k <= 4; ++k)
-    for (const auto& t : tagged[k]) all.push_back(t), tag.values.push_back(k);
-  SurfaceMesh surfaces = extract_surface(mesh.points, all);
-  surfaces.cell_data["tag"] = tag;
+    for (const auto& t : tagged[k]) all.push_back(t), tags.push_back(k);
+  const SurfaceMesh surfaces = extract_surface(mesh.points, all, tags);
 
   // The field grid: oblique, covering the mesh with a margin of two voxels.
   Image grid;

@@ -1,0 +1,65 @@
+#pragma once
+// From the myocardium's boundary faces (with the label across each) to the tagged surfaces of
+// DESIGN.md: tag 1 LV endocardium (faces against the LV pool), 2 RV endocardium, 3 epicardium,
+// 4 base/other, and the valve rings, the boundary loops of each endocardial patch.
+//
+// Rules. Valves: in each ventricle the opening of larger area (of its closing fan) is the
+// inflow valve (mitral, tricuspid), the other the outflow valve (aortic, pulmonary), unless
+// landmarks name them (each ring takes the valve of its ventricle's nearest landmark). Base:
+// a face against the outside is base (4) when its outward normal is within 45 degrees of the
+// long axis u (apex to the rings' barycentre) and it lies no lower along u than 1 mm below the
+// lowest ring node; the other outside faces are epicardium (3). The apex is the outside vertex
+// farthest from the rings' barycentre.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "heart/mesh/image_mesher.h"
+
+namespace heart {
+
+enum ValveId { kNoValve = 0, kMitral = 1, kAortic = 2, kTricuspid = 3, kPulmonary = 4 };
+const char* valve_name(int valve);
+
+struct HeartLabels {
+  int myocardium = 1, lv = 2, rv = 3;
+};
+
+// "myo=1,lv=2,rv=3" (any subset); InputError naming the bad item.
+HeartLabels parse_labels(const std::string& text);
+
+struct ValveLandmark {
+  int valve;
+  Eigen::Vector3d position;  // m
+};
+
+struct ValveRing {
+  int valve;
+  std::vector<int> nodes;  // mesh point ids, ordered
+  double area;             // of the closing fan, m^2
+  Eigen::Vector3d centre;
+};
+
+struct HeartSurfaces {
+  SurfaceMesh surfaces;  // cell tag; point mesh_point_id, valve
+  std::vector<ValveRing> rings;
+  Eigen::Vector3d apex, long_axis;
+  std::vector<Triangle> by_tag[5];  // mesh point ids, outward from the myocardium
+};
+
+// InputError (naming source) for: no faces against a pool label present in the image (the
+// cavity never touches the myocardium), an endocardium without an opening or with more than
+// two, or a boundary that is not manifold.
+HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& labels,
+                                 bool has_lv, bool has_rv,
+                                 const std::vector<ValveLandmark>& landmarks,
+                                 const std::string& source);
+
+// valve,x_mm,y_mm,z_mm with valve one of mitral, aortic, tricuspid, pulmonary.
+std::vector<ValveLandmark> read_landmarks(const std::filesystem::path& path);
+
+// rings.vtp: one closed polyline per ring (cell valve; point mesh_point_id).
+void write_rings(const std::filesystem::path& path, const Points& mesh_points,
+                 const std::vector<ValveRing>& rings);
+
+}  // namespace heart

@@ -1,0 +1,33 @@
+#pragma once
+// Tetrahedral meshing of a labelled image with CGAL Mesh_3 (Labeled_mesh_domain_3): every
+// label is a subdomain; the myocardium's tetrahedra are kept, with the label found across each
+// of their boundary faces. Sequential, seeded, no time limits: the same image gives the same mesh.
+#include <vector>
+
+#include "heart/image/image.h"
+#include "heart/mesh/mesh.h"
+
+namespace heart {
+
+struct MeshingCriteria {
+  double facet_angle_deg = 25;
+  double facet_size = 3e-3;       // m
+  double facet_distance = 0.5e-3;  // m
+  double cell_radius_edge_ratio = 3;
+  double cell_size = 3e-3;         // m, in the myocardium
+  double pool_cell_factor = 3;     // cells in the other labels may be this much larger
+  bool perturb = true, exude = true, lloyd = false, odt = false;
+};
+
+struct LabelledMesh {
+  TetMesh mesh;                        // myocardium only; cell array region (the label)
+  std::vector<Triangle> boundary;      // faces of the myocardium, normals outward
+  std::vector<int> label_across;       // label on the other side of each face (0 outside)
+};
+
+// The image's direction matrix must be orthonormal (a rotation or reflection); CGAL meshes in
+// the grid's frame, the result is mapped to the physical LPS frame.
+LabelledMesh mesh_labelled_image(const Image& image, int myocardium_label,
+                                 const MeshingCriteria& criteria);
+
+}  // namespace heart

@@ -1,0 +1,69 @@
+#include "heart/phantom/benchmarks.h"
+
+#include <cmath>
+
+#include "heart/core/error.h"
+#include "heart/core/units.h"
+#include "heart/mesh/tet_mesh_ops.h"
+#include "heart/phantom/ellipsoid.h"
+
+namespace heart::phantom {
+
+TaggedMesh land_ellipsoid(int n) {
+  using units::mm;
+  if (n < 1) fail_input("--resolution must be at least 1");
+  Shell shell;
+  shell.endo = {7 * mm, 17 * mm, 5 * mm};
+  shell.epi = {10 * mm, 20 * mm, 5 * mm};
+  ShellMesh s = ellipsoid_shell(shell, 20 * n, 10 * n, n);
+  TaggedMesh out;
+  out.mesh = std::move(s.mesh);
+  out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
+  std::vector<Triangle> tris;
+  std::vector<int> tags;
+  for (const auto& [faces, tag] : {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
+    for (const auto& t : *faces) tris.push_back(t), tags.push_back(tag);
+  out.surfaces = extract_surface(out.mesh.points, tris, tags);
+  return out;
+}
+
+TetMesh slab(const Eigen::Vector3d& size, double h, const Eigen::Vector3d& fibre) {
+  if (!(h > 0) || (size.array() <= 0).any()) fail_input("slab size and spacing must be positive");
+  if (fibre.norm() == 0) fail_input("--fibre must not be the zero vector");
+  int n[3];
+  for (int a = 0; a < 3; ++a) {
+    n[a] = static_cast<int>(std::lround(size[a] / h));
+    if (n[a] < 1 || std::abs(n[a] * h - size[a]) > 1e-9 * size[a])
+      fail_input("the slab size must be a multiple of the spacing ({} m / {} m)", size[a], h);
+  }
+  TetMesh m;
+  auto id = [&](int i, int j, int k) { return (k * (n[1] + 1) + j) * (n[0] + 1) + i; };
+  m.points.resize(3, (n[0] + 1) * (n[1] + 1) * (n[2] + 1));
+  for (int k = 0; k <= n[2]; ++k)
+    for (int j = 0; j <= n[1]; ++j)
+      for (int i = 0; i <= n[0]; ++i) m.points.col(id(i, j, k)) = Eigen::Vector3d(i, j, k) * h;
+  // Kuhn split: the six monotone paths from corner 0 to corner 7 of each cube.
+  static constexpr int kPaths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (int k = 0; k < n[2]; ++k)
+    for (int j = 0; j < n[1]; ++j)
+      for (int i = 0; i < n[0]; ++i)
+        for (const auto& path : kPaths) {
+          int c[3] = {i, j, k};
+          Tetrahedron t;
+          t[0] = id(c[0], c[1], c[2]);
+          for (int s = 0; s < 3; ++s) {
+            ++c[path[s]];
+            t[s + 1] = id(c[0], c[1], c[2]);
+          }
+          m.tets.push_back(t);
+        }
+  orient_positively(m.points, m.tets);
+  const Eigen::Vector3d f = fibre.normalized();
+  DataArray fib{3, false, {}};
+  for (std::size_t c = 0; c < m.tets.size(); ++c) fib.values.insert(fib.values.end(), {f.x(), f.y(), f.z()});
+  m.cell_data["fibre"] = std::move(fib);
+  m.cell_data["region"] = {1, true, std::vector<double>(m.tets.size(), 1.0)};
+  return m;
+}
+
+}  // namespace heart::phantom

@@ -1,0 +1,23 @@
+#pragma once
+// Benchmark geometries the project verifies against.
+#include <Eigen/Core>
+
+#include "heart/mesh/mesh.h"
+
+namespace heart::phantom {
+
+struct TaggedMesh {
+  TetMesh mesh;
+  SurfaceMesh surfaces;  // cell tag (1 endocardium, 3 epicardium, 4 base), point mesh_point_id
+};
+
+// Land et al. 2015, problems 2 and 3: the truncated ellipsoid (endocardium r_s 7, r_l 17 mm;
+// epicardium r_s 10, r_l 20 mm; base plane z = 5 mm). `resolution` N gives N transmural
+// layers, 20 N cells around and 10 N from apex to base (1,200 N^3 tetrahedra).
+TaggedMesh land_ellipsoid(int resolution);
+
+// A box [0, size] (metres) of cubes of `spacing`, each split into six tetrahedra around its
+// main diagonal (conforming), with a uniform cell array `fibre`.
+TetMesh slab(const Eigen::Vector3d& size, double spacing, const Eigen::Vector3d& fibre);
+
+}  // namespace heart::phantom
