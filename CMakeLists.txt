@@ -21,7 +21,7 @@ find_package(CHOLMOD REQUIRED)
 find_package(CGAL 5.5 REQUIRED COMPONENTS ImageIO)
 find_package(OpenCV 4.6 REQUIRED COMPONENTS core imgproc)
 find_package(VTK 9.1 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML IOLegacy ImagingCore
-             ImagingMorphological)
+             ImagingGeneral ImagingMorphological)
 find_package(NiftiIO MODULE REQUIRED)
 find_package(yaml-cpp 0.7 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -52,6 +52,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"perturb", "exude", "lloyd", "odt", "none"}))
       ->delimiter(',')
       ->capture_default_str();
+  std::optional<double> smoothing_mm;
+  app.add_option("--smoothing", smoothing_mm,
+                 "Gaussian sigma (mm) on the myocardium before meshing; 0 for none "
+                 "(default: max(1, 0.8 x largest voxel spacing))");
+  bool non_manifold = false;
+  app.add_flag("--non-manifold", non_manifold, "Do not refine until the boundary is manifold");
   app.add_option("--resample", resample, "Resample to isotropic voxels of this size (mm) first");
 
   return tool.run(argc, argv, [&] {
@@ -74,6 +80,11 @@ int main(int argc, char** argv) {
     c.exude = has("exude");
     c.lloyd = has("lloyd");
     c.odt = has("odt");
+    c.manifold = !non_manifold;
+    if (smoothing_mm) {
+      if (*smoothing_mm < 0) fail_input("--smoothing must not be negative");
+      c.smoothing = *smoothing_mm * units::mm;
+    }
     o.criteria = c;
     o.target_cells = target;
     if (resample) o.resample = *resample * units::mm;

@@ -33,7 +33,8 @@ add_library(heart STATIC
 # CGAL in its own small library: its headers are slow to compile and want -frounding-math.
 add_library(heart_cgal STATIC mesh/image_mesher.cpp)
 target_include_directories(heart_cgal PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>)
-target_link_libraries(heart_cgal PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen fmt::fmt)
+target_link_libraries(heart_cgal PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen fmt::fmt
+                      ${VTK_LIBRARIES})
 
 target_include_directories(heart PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>

@@ -109,12 +109,20 @@ TEST(SurfaceRepair, MoebiusStripCannotBeOriented) {
   EXPECT_NE(msg.find("cannot be oriented"), std::string::npos) << msg;
 }
 
-TEST(SurfaceRepair, EmptyAndPinchedSurfacesAreRefused) {
-  Points x(3, 5);
-  x << 0, 1, 0, -1, 0, 0, 0, 1, 0, -1, 0, 0, 0, 0, 0;
+TEST(SurfaceRepair, EmptySurfaceIsRefused) {
+  Points x(3, 3);
+  x.setZero();
   EXPECT_NE(error_of(x, {}).find("no triangles"), std::string::npos);
-  // Two triangles touching at one vertex: their openings touch there.
+}
+
+TEST(SurfaceRepair, OpeningsTouchingAtAVertexStaySeparateLoops) {
+  // Two triangles sharing vertex 0 only: two openings that touch there (as mitral and aortic
+  // rings can, at the mitral-aortic continuity).
+  Points x(3, 5);
   x << 0, 1, 1, -1, -1, 0, 0, 1, 0, -1, 0, 0, 0, 0, 0;
-  const std::string msg = error_of(x, {{0, 1, 2}, {0, 3, 4}});
-  EXPECT_NE(msg.find("non-manifold"), std::string::npos) << msg;
+  const RepairedSurface r = repair_surface(x, {{0, 1, 2}, {0, 3, 4}}, 0, "s");
+  ASSERT_EQ(r.cavity.rings.size(), 2u);
+  EXPECT_EQ(r.cavity.rings[0].size(), 3u);
+  EXPECT_EQ(r.cavity.rings[1].size(), 3u);
+  EXPECT_EQ(r.report.touching_vertices, 1);
 }

@@ -348,7 +348,8 @@ void write_polylines(const fs::path& path, const PolylineSet& set) {
 }
 
 PolylineSet read_polylines(const fs::path& path) {
-  vtkPolyData* pd = read_xml<vtkXMLPolyDataReader>(path)->GetOutput();
+  const auto reader = read_xml<vtkXMLPolyDataReader>(path);
+  vtkPolyData* pd = reader->GetOutput();
   PolylineSet out;
   out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path));
   vtkCellArray* lines = pd->GetLines();

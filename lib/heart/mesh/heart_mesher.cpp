@@ -47,7 +47,14 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
     const double target = *o.target_cells;
     if (target < 100) fail_input("--target-cells {} is too small", *o.target_cells);
     double h = std::cbrt(n_myo * voxel / (0.2 * target));
+    // Cells much smaller than a voxel resolve nothing the image holds.
+    const double h_min = 0.5 * image.spacing.minCoeff();
     for (int run = 1;; ++run) {
+      if (h < h_min)
+        fail_input("--target-cells {} cannot be met: it needs cells of {:.2f} mm, smaller than "
+                   "half a voxel ({:.2f} mm); resample the image finer (--resample) or ask for "
+                   "fewer cells",
+                   *o.target_cells, h / units::mm, h_min / units::mm);
       out.criteria = with_size(o.criteria, h);
       out.labelled = mesh_labelled_image(image, o.labels.myocardium, out.criteria);
       out.meshing_runs = run;

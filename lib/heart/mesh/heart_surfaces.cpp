@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <map>
 #include <unordered_map>
 #include <cmath>
 #include <sstream>
@@ -84,6 +85,28 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
     v.area = area.norm();
     out.push_back(std::move(v));
   }
+  // Tiny openings (under 5% of the largest) that touch a larger one at a vertex are a pinch
+  // of its rim in the mesh: splice them into it, so each valve is one loop.
+  std::sort(out.begin(), out.end(), [](const ValveRing& a, const ValveRing& b) { return a.area > b.area; });
+  for (std::size_t i = out.size(); i-- > 1;) {
+    if (out[i].area >= 0.05 * out[0].area) continue;
+    for (std::size_t k = 0; k < i; ++k) {
+      auto& big = out[k].nodes;
+      const auto& small = out[i].nodes;
+      std::size_t pb = big.size(), ps = small.size();
+      for (std::size_t a = 0; a < big.size() && pb == big.size(); ++a)
+        for (std::size_t b = 0; b < small.size(); ++b)
+          if (big[a] == small[b]) pb = a, ps = b;
+      if (pb == big.size()) continue;
+      std::vector<int> merged(big.begin(), big.begin() + pb + 1);
+      for (std::size_t s = 1; s <= small.size(); ++s) merged.push_back(small[(ps + s) % small.size()]);
+      merged.insert(merged.end(), big.begin() + pb + 1, big.end());
+      big = std::move(merged);
+      out[k].area += out[i].area;
+      out.erase(out.begin() + static_cast<long>(i));
+      break;
+    }
+  }
   if (out.size() > 2) {
     std::string areas;
     for (const auto& v : out) areas += fmt::format(" {:.1f}", v.area / (units::mm * units::mm));
@@ -91,7 +114,6 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
                "a thin wall may be perforated: seal it in the label map",
                source, name, out.size(), areas);
   }
-  std::sort(out.begin(), out.end(), [](const ValveRing& a, const ValveRing& b) { return a.area > b.area; });
   return out;
 }
 
@@ -112,6 +134,104 @@ void assign_valves(std::vector<ValveRing>& rings, int inflow, int outflow,
     fail_input("the landmarks give both openings of a ventricle the {} valve", valve_name(rings[0].valve));
 }
 
+// The label across a face is sampled from the image, so a few faces in a crevice or at a
+// staircase can get a stray label; such islands (fewer than 20 faces and under 5% of their
+// label's largest patch) take the label most common among their neighbours.
+std::vector<int> remove_label_islands(const std::vector<Triangle>& faces, std::vector<int> label) {
+  const std::size_t n = faces.size();
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  for (std::size_t f = 0; f < n; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(static_cast<int>(f));
+    }
+  std::vector<std::vector<int>> adj(n);
+  for (const auto& [e, fs] : edge_faces)
+    for (int f : fs)
+      for (int g : fs)
+        if (f != g) adj[f].push_back(g);
+  for (int pass = 0; pass < 20; ++pass) {
+    std::vector<int> comp(n, -1), comp_size;
+    for (std::size_t s0 = 0; s0 < n; ++s0) {
+      if (comp[s0] >= 0) continue;
+      const int id = static_cast<int>(comp_size.size());
+      std::vector<int> stack{static_cast<int>(s0)};
+      comp[s0] = id;
+      int size = 0;
+      while (!stack.empty()) {
+        const int f = stack.back();
+        stack.pop_back();
+        ++size;
+        for (int g : adj[f])
+          if (comp[g] < 0 && label[g] == label[f]) comp[g] = id, stack.push_back(g);
+      }
+      comp_size.push_back(size);
+    }
+    std::map<int, int> largest;
+    for (std::size_t f = 0; f < n; ++f) largest[label[f]] = std::max(largest[label[f]], comp_size[comp[f]]);
+    bool changed = false;
+    std::vector<int> next = label;
+    for (std::size_t f = 0; f < n; ++f) {
+      const int size = comp_size[comp[f]];
+      if (size >= 20 || size >= 0.05 * largest[label[f]]) continue;
+      std::map<int, int> votes;
+      for (int g : adj[f])
+        if (comp[g] != comp[f]) ++votes[label[g]];
+      if (votes.empty()) continue;
+      const int winner = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
+                           return a.second < b.second;
+                         })->first;
+      if (winner != label[f]) next[f] = winner, changed = true;
+    }
+    label = next;
+    // A label's faces that meet another fan of the same label only at a vertex would make
+    // openings touch there: the smaller fans take the label of their other neighbours.
+    std::map<int, std::vector<int>> at_vertex;
+    for (std::size_t f = 0; f < n; ++f)
+      for (int v : faces[f]) at_vertex[v].push_back(static_cast<int>(f));
+    for (const auto& [v, fs] : at_vertex) {
+      std::map<int, int> fan;  // face -> fan id, per label, through edges at v
+      int n_fans = 0;
+      for (int f : fs) {
+        if (fan.count(f)) continue;
+        std::vector<int> stack{f};
+        fan[f] = n_fans;
+        while (!stack.empty()) {
+          const int u = stack.back();
+          stack.pop_back();
+          for (int g : adj[u])
+            if (!fan.count(g) && label[g] == label[u] &&
+                std::find(faces[g].begin(), faces[g].end(), v) != faces[g].end())
+              fan[g] = n_fans, stack.push_back(g);
+        }
+        ++n_fans;
+      }
+      std::map<int, std::vector<std::vector<int>>> fans_of_label;
+      std::map<int, std::vector<int>> members;
+      for (const auto& [f, id] : fan) members[id].push_back(f);
+      for (auto& [id, m] : members) fans_of_label[label[m.front()]].push_back(m);
+      for (auto& [l, fl] : fans_of_label) {
+        if (fl.size() < 2) continue;
+        std::sort(fl.begin(), fl.end(), [](auto& a, auto& b) { return a.size() > b.size(); });
+        for (std::size_t k = 1; k < fl.size(); ++k)
+          for (int f : fl[k]) {
+            std::map<int, int> votes;
+            for (int g : adj[f])
+              if (label[g] != l) ++votes[label[g]];
+            if (!votes.empty())
+              next[f] = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
+                          return a.second < b.second;
+                        })->first,
+              changed = true;
+          }
+      }
+    }
+    for (std::size_t f = 0; f < n; ++f) label[f] = next[f];
+    if (!changed) break;
+  }
+  return label;
+}
+
 }  // namespace
 
 HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& labels, bool has_lv,
@@ -120,14 +240,18 @@ HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& label
   const Points& x = m.mesh.points;
   HeartSurfaces out;
   // The whole boundary must be a closed manifold.
-  {
+  try {
     const auto all = repair_surface(x, m.boundary, 0.0, source + " (myocardial boundary)");
-    if (all.report.openings != 0)
-      fail_input("{}: the myocardial boundary is not closed after meshing", source);
+    if (all.report.openings != 0) fail_input("the boundary is not closed");
+  } catch (const InputError& e) {
+    fail_input("{}; the mesh is too coarse for the image's thin walls: ask for more cells "
+               "(--target-cells) or smaller ones (--cell-size, --facet-size)",
+               e.what());
   }
   std::vector<Triangle> outside;
+  const std::vector<int> across = remove_label_islands(m.boundary, m.label_across);
   for (std::size_t f = 0; f < m.boundary.size(); ++f) {
-    const int l = m.label_across[f];
+    const int l = across[f];
     if (l == labels.lv) out.by_tag[1].push_back(m.boundary[f]);
     else if (l == labels.rv) out.by_tag[2].push_back(m.boundary[f]);
     else if (l == 0) outside.push_back(m.boundary[f]);

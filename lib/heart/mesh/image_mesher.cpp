@@ -8,7 +8,13 @@
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Random.h>
+#include <CGAL/Mesh_3/initialize_triangulation_from_gray_image.h>
 #include <CGAL/make_mesh_3.h>
+#include <CGAL/refine_mesh_3.h>
+
+#include <vtkImageData.h>
+#include <vtkImageGaussianSmooth.h>
+#include <vtkNew.h>
 
 #include <cmath>
 #include <cstring>
@@ -47,35 +53,61 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
     fail_input("the image's direction matrix is not orthonormal (sheared grid); resample it first");
   if (img.components != 1) fail_input("the label image has {} components, expected 1", img.components);
 
+  for (float l : img.data)
+    if (l < 0 || l > 255 || l != std::floor(l)) fail_input("label {} is not an integer in 0..255", l);
+  // The myocardium's indicator, smoothed by a Gaussian of sigma (so that voxel staircases
+  // and sharp rims do not pinch the surface), meshed as the 0.5 level set: a two-material
+  // interface. Meshing all labels instead puts three-label junctions (myocardium, pool,
+  // outside) at every valve rim and RV insertion, where CGAL 5.5, without feature protection
+  // for images, pinches the boundary.
+  vtkNew<vtkImageData> indicator;
+  indicator->SetDimensions(img.size[0], img.size[1], img.size[2]);
+  indicator->AllocateScalars(VTK_FLOAT, 1);
+  auto* ind = static_cast<float*>(indicator->GetScalarPointer());
+  for (std::size_t v = 0; v < img.voxels(); ++v) ind[v] = img.data[v] == myo ? 1.0f : 0.0f;
+  const double sigma = c.smoothing >= 0 ? c.smoothing
+                                        : std::max(1e-3, 0.8 * img.spacing.maxCoeff());
+  vtkNew<vtkImageGaussianSmooth> smooth;
+  smooth->SetInputData(indicator);
+  smooth->SetDimensionality(3);
+  smooth->SetStandardDeviations(sigma / img.spacing[0], sigma / img.spacing[1],
+                                sigma / img.spacing[2]);
+  smooth->SetRadiusFactors(3, 3, 3);
+  if (sigma > 0) smooth->Update();
+  const float* smoothed = sigma > 0 ? static_cast<const float*>(smooth->GetOutput()->GetScalarPointer()) : ind;
+
   // CGAL works in mm on an axis-aligned grid with its origin at voxel 0.
   _image* raw = _createImage(img.size[0], img.size[1], img.size[2], 1, img.spacing[0] / units::mm,
-                             img.spacing[1] / units::mm, img.spacing[2] / units::mm, 1, WK_FIXED,
-                             SGN_UNSIGNED);
+                             img.spacing[1] / units::mm, img.spacing[2] / units::mm, 4, WK_FLOAT,
+                             SGN_UNKNOWN);
   if (!raw) fail_runtime("cannot allocate the CGAL image");
-  auto* data = static_cast<unsigned char*>(raw->data);
-  for (std::size_t v = 0; v < img.voxels(); ++v) {
-    const float l = img.data[v];
-    if (l < 0 || l > 255 || l != std::floor(l))
-      fail_input("label {} is not an integer in 0..255", l);
-    data[v] = static_cast<unsigned char>(l);
-  }
+  std::copy(smoothed, smoothed + img.voxels(), static_cast<float*>(raw->data));
   CGAL::Image_3 image(raw);
 
   CGAL::get_default_random() = CGAL::Random(0);
   CGAL::Random rng(0);
-  Domain domain = Domain::create_labeled_image_mesh_domain(
-      image, CGAL::parameters::relative_error_bound = 1e-6, CGAL::parameters::p_rng = &rng);
+  Domain domain = Domain::create_gray_image_mesh_domain(
+      image, CGAL::parameters::iso_value = 0.5, CGAL::parameters::value_outside = 0.0,
+      CGAL::parameters::relative_error_bound = 1e-6, CGAL::parameters::p_rng = &rng);
   namespace p = CGAL::parameters;
   const double mm = units::mm;
-  CellSize size{c.cell_size / mm, c.cell_size * c.pool_cell_factor / mm, myo};
+  CellSize size{c.cell_size / mm, c.cell_size * c.pool_cell_factor / mm, 1};
   Criteria criteria(p::facet_angle = c.facet_angle_deg, p::facet_size = c.facet_size / mm,
                     p::facet_distance = c.facet_distance / mm,
                     p::cell_radius_edge_ratio = c.cell_radius_edge_ratio, p::cell_size = size);
-  C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(
-      domain, criteria, c.lloyd ? p::lloyd(p::time_limit = 0) : p::no_lloyd(),
+  // Seeds from every connected component of the image (CGAL's default initial points shoot
+  // rays from the bounding box's centre and find nothing when that centre is in a cavity).
+  C3t3 c3t3;
+  initialize_triangulation_from_gray_image(c3t3, domain, image, criteria, 0.5f,
+                                           float());
+  if (c3t3.triangulation().number_of_vertices() == 0)
+    fail_input("no myocardium found to seed the mesh (label {})", myo);
+  CGAL::refine_mesh_3(
+      c3t3, domain, criteria, c.lloyd ? p::lloyd(p::time_limit = 0) : p::no_lloyd(),
       c.odt ? p::odt(p::time_limit = 0) : p::no_odt(),
       c.perturb ? p::perturb(p::time_limit = 0) : p::no_perturb(),
-      c.exude ? p::exude(p::time_limit = 0) : p::no_exude());
+      c.exude ? p::exude(p::time_limit = 0) : p::no_exude(),
+      c.manifold ? p::manifold() : p::non_manifold());
 
   // Myocardial cells, vertices renumbered in order of first use (deterministic: the
   // triangulation's iteration order is).
@@ -91,7 +123,7 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
     return it->second;
   };
   for (auto cit = c3t3.cells_in_complex_begin(); cit != c3t3.cells_in_complex_end(); ++cit) {
-    if (c3t3.subdomain_index(cit) != myo) continue;
+    if (c3t3.subdomain_index(cit) != 1) continue;
     Tetrahedron t;
     for (int k = 0; k < 4; ++k) t[k] = vertex_id(cit->vertex(k));
     out.mesh.tets.push_back(t);
@@ -102,25 +134,33 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   orient_positively(out.mesh.points, out.mesh.tets);
   out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), myo)};
 
-  // Boundary faces with the label across them.
-  for (auto cit = c3t3.cells_in_complex_begin(); cit != c3t3.cells_in_complex_end(); ++cit) {
-    if (c3t3.subdomain_index(cit) != myo) continue;
-    for (int i = 0; i < 4; ++i) {
-      const auto n = cit->neighbor(i);
-      const int across = c3t3.is_in_complex(n) ? c3t3.subdomain_index(n) : 0;
-      if (across == myo) continue;
-      Triangle f;
-      int k = 0;
-      for (int j = 0; j < 4; ++j)
-        if (j != i) f[k++] = vertex_id(cit->vertex(j));
-      // Orient outward: away from the opposite vertex.
-      const Eigen::Vector3d a = out.mesh.points.col(f[0]), b = out.mesh.points.col(f[1]),
-                            cc = out.mesh.points.col(f[2]);
-      const Eigen::Vector3d opp = out.mesh.points.col(vertex_id(cit->vertex(i)));
-      if ((b - a).cross(cc - a).dot(opp - a) > 0) std::swap(f[1], f[2]);
-      out.boundary.push_back(f);
-      out.label_across.push_back(across);
+  // Boundary faces, and the label across each: the first non-myocardial voxel met stepping
+  // out along the face's normal (up to two voxels).
+  const double step = 0.5 * img.spacing.minCoeff();
+  auto label_at = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d ijk = img.point_to_index(p);
+    int idx[3];
+    for (int a = 0; a < 3; ++a) {
+      idx[a] = static_cast<int>(std::lround(ijk[a]));
+      if (idx[a] < 0 || idx[a] >= img.size[a]) return 0;
     }
+    return static_cast<int>(img.data[img.offset(idx[0], idx[1], idx[2])]);
+  };
+  out.pinch_tets_removed = remove_pinches(out.mesh);
+  for (const auto& face : boundary_faces(out.mesh)) {
+    const Triangle& f = face.tri;
+    const Eigen::Vector3d a = out.mesh.points.col(f[0]), b = out.mesh.points.col(f[1]),
+                          cc = out.mesh.points.col(f[2]);
+    const Eigen::Vector3d normal = (b - a).cross(cc - a).normalized();
+    const Eigen::Vector3d centre = (a + b + cc) / 3;
+    int across = 0;
+    for (int s = 1; s <= 4; ++s)
+      if (const int l = label_at(centre + s * step * normal); l != myo) {
+        across = l;
+        break;
+      }
+    out.boundary.push_back(f);
+    out.label_across.push_back(across);
   }
   return out;
 }

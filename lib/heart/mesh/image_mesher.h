@@ -17,12 +17,17 @@ struct MeshingCriteria {
   double cell_size = 3e-3;         // m, in the myocardium
   double pool_cell_factor = 3;     // cells in the other labels may be this much larger
   bool perturb = true, exude = true, lloyd = false, odt = false;
+  bool manifold = true;  // refine until the myocardium's boundary is a manifold
+  // m, Gaussian standard deviation on the myocardium's indicator; negative: automatic,
+  // max(1 mm, 0.8 x the largest voxel spacing), which thick slices need.
+  double smoothing = -1;
 };
 
 struct LabelledMesh {
   TetMesh mesh;                        // myocardium only; cell array region (the label)
   std::vector<Triangle> boundary;      // faces of the myocardium, normals outward
   std::vector<int> label_across;       // label on the other side of each face (0 outside)
+  std::size_t pinch_tets_removed = 0;  // where two parts touched along an edge only
 };
 
 // The image's direction matrix must be orthonormal (a rotation or reflection); CGAL meshes in

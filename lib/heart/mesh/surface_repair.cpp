@@ -195,42 +195,60 @@ RepairedSurface repair_surface(const Points& x, const std::vector<Triangle>& inp
   for (std::size_t t = 0; t < tris.size(); ++t)
     if (flip[t]) std::swap(tris[t][1], tris[t][2]);
 
-  // 4. Openings: boundary half-edges in the triangles' direction, chained into loops.
-  std::unordered_map<int, int> next;  // boundary vertex -> following boundary vertex
-  std::unordered_map<int, int> piece_of_vertex;
-  for (std::size_t i = 0; i < edges.size(); ++i) {
-    if (!boundary_edge[i]) continue;
-    const Triangle& t = tris[edges[i].tri];
-    for (int k = 0; k < 3; ++k) {
-      const int a = t[k], b = t[(k + 1) % 3];
-      if (std::min(a, b) == edges[i].lo && std::max(a, b) == edges[i].hi) {
-        if (!next.emplace(a, b).second)
-          fail_input("{}: non-manifold surface: two openings touch at {}", source, where(x, a));
-        piece_of_vertex[a] = piece[edges[i].tri];
-      }
+  // 4. Openings: boundary half-edges in the triangles' direction, chained into loops. The
+  // successor of a boundary edge (u -> v) is found by turning around v through the triangles,
+  // so openings that touch at a vertex (as mitral and aortic rings may) stay separate loops.
+  struct PairHash {
+    std::size_t operator()(const std::pair<int, int>& p) const {
+      return std::hash<long long>()((static_cast<long long>(p.first) << 32) ^ p.second);
     }
-  }
-  std::vector<int> starts;
-  for (const auto& [v, w] : next) starts.push_back(v);
-  std::sort(starts.begin(), starts.end());
-  std::unordered_map<int, char> visited;
+  };
+  std::unordered_map<std::pair<int, int>, int, PairHash> tri_of;  // directed edge -> triangle
+  for (int t = 0; t < static_cast<int>(tris.size()); ++t)
+    for (int k = 0; k < 3; ++k) tri_of[{tris[t][k], tris[t][(k + 1) % 3]}] = t;
+  auto third = [&](int t, int a, int b) {
+    for (int v : tris[t])
+      if (v != a && v != b) return v;
+    return -1;
+  };
+  std::vector<std::pair<int, int>> boundary;
+  for (const auto& [e, t] : tri_of)
+    if (!tri_of.count({e.second, e.first})) boundary.push_back(e);
+  std::sort(boundary.begin(), boundary.end());
+  auto successor = [&](const std::pair<int, int>& h) {
+    const int v = h.second;
+    int t = tri_of.at(h);
+    int w = third(t, h.first, v);  // the triangle runs u -> v -> w
+    for (std::size_t guard = 0; guard <= tris.size(); ++guard) {
+      auto across = tri_of.find({w, v});
+      if (across == tri_of.end()) return std::pair<int, int>{v, w};
+      t = across->second;
+      w = third(t, w, v);
+    }
+    fail_input("{}: the surface around {} does not close into a fan", source, where(x, v));
+  };
+  std::unordered_map<std::pair<int, int>, char, PairHash> walked;
   std::vector<std::vector<int>> rings;
   std::vector<int> ring_piece;
-  for (int s : starts) {
-    if (visited[s]) continue;
+  for (const auto& start : boundary) {
+    if (walked[start]) continue;
     std::vector<int> ring;
-    int v = s;
+    auto h = start;
     do {
-      visited[v] = 1;
-      ring.push_back(v);
-      auto it = next.find(v);
-      if (it == next.end())
-        fail_input("{}: an opening does not close into a loop at {}", source, where(x, v));
-      v = it->second;
-    } while (v != s && ring.size() <= next.size());
-    if (v != s) fail_input("{}: an opening does not close into a loop at {}", source, where(x, s));
+      walked[h] = 1;
+      ring.push_back(h.first);
+      h = successor(h);
+    } while (h != start && ring.size() <= boundary.size());
+    if (h != start) fail_input("{}: an opening does not close into a loop at {}", source, where(x, start.first));
     rings.push_back(std::move(ring));
-    ring_piece.push_back(piece_of_vertex[s]);
+    ring_piece.push_back(piece[tri_of.at(start)]);
+  }
+  {
+    std::vector<int> nodes;
+    for (const auto& r : rings) nodes.insert(nodes.end(), r.begin(), r.end());
+    std::sort(nodes.begin(), nodes.end());
+    rep.touching_vertices =
+        static_cast<int>(nodes.size() - (std::unique(nodes.begin(), nodes.end()) - nodes.begin()));
   }
 
   // 5. Each piece faces out of its cavity: positive closed volume.

@@ -18,6 +18,7 @@ struct SurfaceReport {
   int welded_vertices = 0;      // vertices merged into another one
   int flipped_triangles = 0;    // triangles whose orientation was reversed
   int dropped_triangles = 0;    // degenerate after welding, or duplicates
+  int touching_vertices = 0;    // vertices where openings touch (or one opening pinches)
 };
 
 struct RepairedSurface {
@@ -27,7 +28,7 @@ struct RepairedSurface {
 
 // weld_tolerance in metres; 0 welds nothing (indices already shared, as in a mesh's surfaces).
 // InputError naming `source` if the surface is empty, non-manifold (an edge on three or more
-// triangles, or a vertex where openings touch) or cannot be oriented.
+// triangles) or cannot be oriented. Openings may touch at a vertex (mitral-aortic continuity).
 RepairedSurface repair_surface(const Points& points, const std::vector<Triangle>& triangles,
                                double weld_tolerance, const std::string& source);
 

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <map>
 #include <unordered_map>
 
 namespace heart {
@@ -49,6 +50,94 @@ std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh) {
     i = j;
   }
   return out;
+}
+
+std::size_t remove_pinches(TetMesh& mesh) {
+  std::size_t removed = 0;
+  for (int pass = 0; pass < 20; ++pass) {
+    const auto faces = boundary_faces(mesh);
+    std::map<std::pair<int, int>, int> edge_count;
+    for (const auto& f : faces)
+      for (int k = 0; k < 3; ++k) {
+        const int a = f.tri[k], b = f.tri[(k + 1) % 3];
+        ++edge_count[{std::min(a, b), std::max(a, b)}];
+      }
+    std::vector<std::pair<int, int>> pinched;
+    for (const auto& [e, n] : edge_count)
+      if (n > 2) pinched.push_back(e);
+    if (pinched.empty()) break;
+    std::vector<char> drop(mesh.tets.size(), 0);
+    for (const auto& [a, b] : pinched) {
+      std::vector<int> around;  // tets containing the edge
+      for (int c = 0; c < static_cast<int>(mesh.tets.size()); ++c) {
+        const auto& t = mesh.tets[c];
+        if (std::find(t.begin(), t.end(), a) != t.end() && std::find(t.begin(), t.end(), b) != t.end())
+          around.push_back(c);
+      }
+      // Fans: tets around the edge connected through faces that contain the edge.
+      std::vector<int> fan(around.size(), -1);
+      int n_fans = 0;
+      for (std::size_t i = 0; i < around.size(); ++i) {
+        if (fan[i] >= 0) continue;
+        std::vector<std::size_t> stack{i};
+        fan[i] = n_fans;
+        while (!stack.empty()) {
+          const std::size_t u = stack.back();
+          stack.pop_back();
+          for (std::size_t v = 0; v < around.size(); ++v) {
+            if (fan[v] >= 0) continue;
+            int shared = 0;
+            for (int x : mesh.tets[around[u]])
+              shared += std::find(mesh.tets[around[v]].begin(), mesh.tets[around[v]].end(), x) !=
+                        mesh.tets[around[v]].end();
+            if (shared == 3) fan[v] = n_fans, stack.push_back(v);
+          }
+        }
+        ++n_fans;
+      }
+      std::vector<int> size(n_fans, 0);
+      for (int f : fan) ++size[f];
+      const int keep = static_cast<int>(std::max_element(size.begin(), size.end()) - size.begin());
+      for (std::size_t i = 0; i < around.size(); ++i)
+        if (fan[i] != keep) drop[around[i]] = 1;
+    }
+    std::vector<Tetrahedron> tets;
+    std::vector<std::size_t> kept;
+    for (std::size_t c = 0; c < mesh.tets.size(); ++c)
+      if (!drop[c]) tets.push_back(mesh.tets[c]), kept.push_back(c);
+      else ++removed;
+    for (auto& [name, arr] : mesh.cell_data) {
+      std::vector<double> v;
+      for (std::size_t c : kept)
+        v.insert(v.end(), arr.values.begin() + c * arr.components,
+                 arr.values.begin() + (c + 1) * arr.components);
+      arr.values.swap(v);
+    }
+    mesh.tets.swap(tets);
+  }
+  // Drop unused points.
+  std::vector<int> new_id(mesh.points.cols(), -1);
+  int n = 0;
+  for (const auto& t : mesh.tets)
+    for (int v : t)
+      if (new_id[v] < 0) new_id[v] = n++;
+  if (n != mesh.points.cols()) {
+    Points p(3, n);
+    for (Eigen::Index v = 0; v < mesh.points.cols(); ++v)
+      if (new_id[v] >= 0) p.col(new_id[v]) = mesh.points.col(v);
+    for (auto& t : mesh.tets)
+      for (int& v : t) v = new_id[v];
+    for (auto& [name, arr] : mesh.point_data) {
+      std::vector<double> vals(static_cast<std::size_t>(n) * arr.components);
+      for (Eigen::Index v = 0; v < mesh.points.cols(); ++v)
+        if (new_id[v] >= 0)
+          std::copy_n(arr.values.begin() + v * arr.components, arr.components,
+                      vals.begin() + new_id[v] * arr.components);
+      arr.values.swap(vals);
+    }
+    mesh.points.swap(p);
+  }
+  return removed;
 }
 
 SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles) {

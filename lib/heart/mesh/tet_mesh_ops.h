@@ -18,6 +18,12 @@ struct BoundaryFace {
 // Faces that belong to exactly one tetrahedron, in a deterministic order.
 std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
 
+// Where two parts of a mesh touch only along an edge (the edge is on four or more boundary
+// faces), removes the tetrahedra of all but the largest face-connected fan around that edge,
+// until the boundary is edge-manifold; then drops unused points. Returns the number of
+// tetrahedra removed. Cell arrays follow the kept cells.
+std::size_t remove_pinches(TetMesh& mesh);
+
 // A surface of the given mesh triangles, with its own compact point numbering and the point
 // array mesh_point_id (index into the mesh), as surfaces.vtp files carry.
 SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles);

@@ -13,7 +13,7 @@ struct TaggedMesh {
 
 // Land et al. 2015, problems 2 and 3: the truncated ellipsoid (endocardium r_s 7, r_l 17 mm;
 // epicardium r_s 10, r_l 20 mm; base plane z = 5 mm). `resolution` N gives N transmural
-// layers, 20 N cells around and 10 N from apex to base (1,200 N^3 tetrahedra).
+// layers, 20 N cells around and 10 N from apex to base (60 N^2 (20 N - 1) tetrahedra).
 TaggedMesh land_ellipsoid(int resolution);
 
 // A box [0, size] (metres) of cubes of `spacing`, each split into six tetrahedra around its

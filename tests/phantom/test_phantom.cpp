@@ -1,0 +1,75 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+#include <map>
+
+#include "heart/core/units.h"
+#include "heart/mesh/tet_mesh_ops.h"
+#include "heart/phantom/benchmarks.h"
+#include "heart/phantom/biventricular.h"
+
+using namespace heart;
+using units::mL;
+using units::mm;
+
+TEST(BiventricularPhantom, RealisticEndDiastolicDimensions) {
+  const phantom::BiventricularShape s;
+  const auto v = phantom::volumes(s, 0.5e-3);
+  EXPECT_GT(v.lv / mL, 120);
+  EXPECT_LT(v.lv / mL, 150);
+  EXPECT_GT(v.rv / mL, 130);
+  EXPECT_LT(v.rv / mL, 170);
+  // Walls: LV 10 mm at the equator, RV free wall 4 mm; long axis apex to base top 95 mm.
+  EXPECT_EQ(s.at({0, 0, 0}), phantom::Tissue::LVBlood);
+  EXPECT_EQ(s.at({32 * mm, 0, 0}), phantom::Tissue::Myocardium);   // LV free wall... septum side
+  EXPECT_EQ(s.at({-32 * mm, 0, 0}), phantom::Tissue::Myocardium);  // LV free wall
+  EXPECT_EQ(s.at({-38 * mm, 0, 0}), phantom::Tissue::Background);
+  EXPECT_EQ(s.at({50 * mm, 0, 0}), phantom::Tissue::RVBlood);      // RV cavity beyond the septum
+  EXPECT_EQ(s.at({78 * mm, 0, 0}), phantom::Tissue::Myocardium);   // RV free wall (76-80 mm)
+  EXPECT_EQ(s.at({81 * mm, 0, 0}), phantom::Tissue::Background);
+  EXPECT_EQ(s.at({0, 0, -71 * mm}), phantom::Tissue::Myocardium);  // apex
+  EXPECT_EQ(s.at({-9 * mm, -3 * mm, 22 * mm}), phantom::Tissue::LVBlood);  // mitral channel
+  EXPECT_EQ(s.at({0, -20 * mm, 22 * mm}), phantom::Tissue::Myocardium);    // basal cap
+  EXPECT_EQ(s.at({0, 0, 24 * mm}), phantom::Tissue::Background);
+}
+
+TEST(BiventricularPhantom, AnisotropicObliqueImageHoldsTheSameHeart) {
+  const phantom::BiventricularShape s;
+  const phantom::Labels labels;
+  const Eigen::Vector3d spacing(1.5 * mm, 1.5 * mm, 4 * mm);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()).toRotationMatrix();
+  const Image img = phantom::biventricular_image(s, labels, spacing, R);
+  EXPECT_TRUE(img.spacing.isApprox(spacing));
+  double lv = 0;
+  for (float v : img.data) lv += v == labels.lv;
+  EXPECT_NEAR(lv * spacing.prod() / phantom::volumes(s, 0.5e-3).lv, 1.0, 0.03);
+}
+
+TEST(Slab, UniformFibreAndExactVolume) {
+  const TetMesh m = phantom::slab(Eigen::Vector3d(20, 7, 3) * mm, 0.5 * mm, {1, 1, 0});
+  EXPECT_EQ(m.tets.size(), 40u * 14 * 6 * 6);
+  double v = 0;
+  for (const auto& t : m.tets) {
+    EXPECT_GT(signed_volume(m.points, t), 0);
+    v += signed_volume(m.points, t);
+  }
+  EXPECT_NEAR(v, 420 * mm * mm * mm, 1e-15);
+  const auto& f = m.cell_data.at("fibre").values;
+  EXPECT_NEAR(f[0], std::sqrt(0.5), 1e-15);
+  EXPECT_EQ(f[2], 0);
+  EXPECT_EQ(boundary_faces(m).size(), 2u * 2 * (40 * 14 + 40 * 6 + 14 * 6));
+}
+
+TEST(LandEllipsoid, TaggedSurfacesAndCount) {
+  const auto m = phantom::land_ellipsoid(1);
+  EXPECT_EQ(m.mesh.tets.size(), 60u * 19);
+  std::map<int, int> count;
+  for (double t : m.surfaces.cell_data.at("tag").values) ++count[static_cast<int>(t)];
+  EXPECT_EQ(count.size(), 3u);
+  EXPECT_EQ(count[1], 20 + 2 * 20 * 9);  // endocardium: apex fan + quads
+  EXPECT_EQ(count[4], 2 * 20);           // base ring of quads
+  // Apexes at z = -17 and -20 mm, base at z = 5 mm.
+  EXPECT_NEAR(m.mesh.points.row(2).minCoeff(), -20 * mm, 1e-12);
+  EXPECT_NEAR(m.mesh.points.row(2).maxCoeff(), 5 * mm, 1e-12);
+}

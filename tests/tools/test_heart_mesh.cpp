@@ -1,0 +1,171 @@
+// heart-mesh end to end on the phantom: tags, rings, volumes, quality, determinism, bad input.
+#include <gtest/gtest.h>
+
+#include <fmt/format.h>
+
+#include <map>
+
+#include "heart/core/units.h"
+#include "heart/io/csv.h"
+#include "heart/io/image_files.h"
+#include "heart/io/vtk_files.h"
+#include "heart/mesh/tet_mesh_ops.h"
+#include "support/test_support.h"
+
+using namespace heart;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Meshed {
+  fs::path dir;
+  double exact_lv = 0, exact_rv = 0;
+};
+
+class HeartMesh : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    m_ = new Meshed{test::temp_dir()};
+    const auto d = m_->dir;
+    auto r = test::run_tool("heart-phantom", fmt::format("-q -o {}/phantom.mha --volumes {}/exact.csv",
+                                                         d.string(), d.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const io::Table exact = io::read_csv(d / "exact.csv");
+    m_->exact_lv = exact.numbers("LV_cavity_mL")[0];
+    m_->exact_rv = exact.numbers("RV_cavity_mL")[0];
+    r = test::run_tool("heart-mesh", fmt::format("-q {0}/phantom.mha -o {0}/mesh.vtu --surfaces "
+                                                 "{0}/surfaces.vtp --target-cells 20000 --quality {0}/q.csv",
+                                                 d.string()));
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete m_; }
+  static double quality(const std::string& name) {
+    const io::Table q = io::read_csv(m_->dir / "q.csv");
+    const auto& names = q.text("quantity");
+    const auto values = q.numbers("value");
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (names[i] == name) return values[i];
+    ADD_FAILURE() << "no " << name;
+    return 0;
+  }
+  static Meshed* m_;
+};
+Meshed* HeartMesh::m_ = nullptr;
+
+void expect_refused(const std::string& args, const std::string& message) {
+  const fs::path out = test::temp_dir();
+  const auto r = test::run_tool("heart-mesh", args + fmt::format(" -o {0}/m.vtu --surfaces {0}/s.vtp", out.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << "expected '" << message << "' in:\n" << r.err;
+  EXPECT_FALSE(fs::exists(out / "m.vtu"));
+  EXPECT_FALSE(fs::exists(out / "s.vtp"));
+}
+
+}  // namespace
+
+TEST_F(HeartMesh, TagsRingsVolumesAndQuality) {
+  const TetMesh mesh = io::read_tet_mesh(m_->dir / "mesh.vtu");
+  EXPECT_NEAR(static_cast<double>(mesh.tets.size()) / 20000, 1.0, 0.25);
+  const SurfaceMesh s = io::read_surface(m_->dir / "surfaces.vtp");
+  std::map<int, int> tags;
+  for (double t : s.cell_data.at("tag").values) ++tags[static_cast<int>(t)];
+  for (int t = 1; t <= 4; ++t) EXPECT_GT(tags[t], 50) << "tag " << t;
+  const auto rings = io::read_polylines(m_->dir / "rings.vtp");
+  ASSERT_EQ(rings.lines.size(), 4u);
+  std::vector<double> valves = rings.cell_data.at("valve").values;
+  std::sort(valves.begin(), valves.end());
+  EXPECT_EQ(valves, (std::vector<double>{1, 2, 3, 4}));
+  for (const auto& l : rings.lines) EXPECT_EQ(l.front(), l.back());  // closed
+  // Point valve in surfaces.vtp marks ring nodes.
+  const auto& pv = s.point_data.at("valve").values;
+  EXPECT_GT(std::count_if(pv.begin(), pv.end(), [](double v) { return v > 0; }), 60);
+  // Cavities within 3% of the phantom's exact volumes, wall thicknesses as built.
+  EXPECT_NEAR(quality("LV_cavity_mesh_mL") / m_->exact_lv, 1.0, 0.03);
+  EXPECT_NEAR(quality("RV_cavity_mesh_mL") / m_->exact_rv, 1.0, 0.03);
+  EXPECT_NEAR(quality("LV_wall_mean_mm"), 10, 1.5);
+  EXPECT_NEAR(quality("RV_wall_mean_mm"), 4.5, 1.5);
+  EXPECT_GT(quality("min_dihedral_deg"), 5);
+  EXPECT_EQ(quality("inverted"), 0);
+  for (const auto& t : mesh.tets) ASSERT_GT(signed_volume(mesh.points, t), 0);
+}
+
+TEST_F(HeartMesh, SameImageSameMesh) {
+  const fs::path d = test::temp_dir();
+  const auto r = test::run_tool("heart-mesh", fmt::format("-q {}/phantom.mha -o {}/mesh.vtu --surfaces {}/surfaces.vtp "
+                                                          "--target-cells 20000",
+                                                          m_->dir.string(), d.string(), d.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"mesh.vtu", "surfaces.vtp", "rings.vtp"})
+    EXPECT_EQ(test::read_text(d / f), test::read_text(m_->dir / f)) << f;
+}
+
+TEST_F(HeartMesh, ObliqueAnisotropicNiftiImage) {
+  const fs::path d = test::temp_dir();
+  auto r = test::run_tool("heart-phantom", fmt::format("-q -o {}/cine.nii.gz --voxel 1.25,1.25,2.5 --rotate 25", d.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::run_tool("heart-mesh", fmt::format("-q {0}/cine.nii.gz -o {0}/mesh.vtu --surfaces {0}/s.vtp "
+                                               "--target-cells 20000 --quality {0}/q.csv",
+                                               d.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::Table q = io::read_csv(d / "q.csv");
+  const auto v = q.numbers("value");
+  const auto& n = q.text("quantity");
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    if (n[i] == "LV_cavity_mesh_mL") {
+      EXPECT_NEAR(v[i] / m_->exact_lv, 1.0, 0.03);
+    }
+    if (n[i] == "RV_cavity_mesh_mL") {
+      EXPECT_NEAR(v[i] / m_->exact_rv, 1.0, 0.03);
+    }
+  }
+  // The mesh sits in the physical frame: the LV apex near (0, 0, -72) mm whatever the grid.
+  const TetMesh mesh = io::read_tet_mesh(d / "mesh.vtu");
+  EXPECT_NEAR(mesh.points.row(2).minCoeff() / units::mm, -72, 1.5);
+}
+
+TEST_F(HeartMesh, ThinWallLeakIsSealedAndReported) {
+  // A tunnel of LV label through the lateral LV wall to the outside.
+  Image img = io::read_image(m_->dir / "phantom.mha");
+  const Eigen::Vector3d c = img.point_to_index(Eigen::Vector3d(-30e-3, 0, -10e-3));
+  const int j = static_cast<int>(std::lround(c[1])), k = static_cast<int>(std::lround(c[2]));
+  for (int i = 0; i < img.size[0]; ++i) {
+    const double x = img.index_to_point(Eigen::Vector3d(i, j, k)).x();
+    if (x > -40e-3 && x < -25e-3) img.data[img.offset(i, j, k)] = 2;
+  }
+  const fs::path d = test::temp_dir();
+  io::write_image(d / "leaky.mha", img);
+  const auto r = test::run_tool("heart-mesh", fmt::format("{0}/leaky.mha -o {0}/m.vtu --surfaces {0}/s.vtp "
+                                                          "--target-cells 20000 --quality {0}/q.csv",
+                                                          d.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("1 leaks sealed"), std::string::npos) << r.err;
+  EXPECT_EQ(io::read_polylines(d / "rings.vtp").lines.size(), 4u);
+}
+
+TEST_F(HeartMesh, BadInput) {
+  const fs::path d = test::temp_dir();
+  Image img = io::read_image(m_->dir / "phantom.mha");
+  Image no_myo = img;
+  for (float& v : no_myo.data) v = v == 1 ? 0 : v;
+  io::write_image(d / "no_myo.mha", no_myo);
+  expect_refused((d / "no_myo.mha").string(), "no voxel has the myocardium label 1");
+  // Close the valve channels: the endocardia have no opening.
+  Image closed = img;
+  for (int k = 0; k < img.size[2]; ++k)
+    for (int jj = 0; jj < img.size[1]; ++jj)
+      for (int i = 0; i < img.size[0]; ++i)
+        if (img.index_to_point(Eigen::Vector3d(i, jj, k)).z() > 17e-3 && closed.data[img.offset(i, jj, k)] > 1)
+          closed.data[img.offset(i, jj, k)] = 1;
+  io::write_image(d / "closed.mha", closed);
+  expect_refused((d / "closed.mha").string() + " --target-cells 20000", "endocardium has no opening");
+  // An RV pool away from the myocardium.
+  Image apart = img;
+  for (float& v : apart.data) v = v == 3 ? 0 : v;
+  apart.data[apart.offset(1, 1, 1)] = 3;
+  io::write_image(d / "apart.mha", apart);
+  expect_refused((d / "apart.mha").string(), "RV blood pool (label 3) never touches the myocardium");
+  ASSERT_EQ(test::run_tool("heart-phantom", fmt::format("-q -o {}/coarse.mha --voxel 3", d.string())).exit_code, 0);
+  expect_refused((d / "coarse.mha").string() + " --target-cells 3000000", "cannot be met");
+  expect_refused((m_->dir / "phantom.mha").string() + " --labels myo=1,lv=1", "three different values");
+  expect_refused("/nonexistent.mha", "no such file");
+}
