@@ -1,16 +1,26 @@
-# The bundled synthetic patient: heart-phantom writes its inputs (a beating two-chamber heart
-# with an analytic volume curve) into patients/sample, then the pipeline runs on it, by all
-# three routes to the volume curve, and compares each with the analytic truth.
+# The bundled synthetic patients, made by heart-phantom:
+#   patients/phantom  the biventricular labelled image, meshed by heart-mesh;
+#   patients/sample   a beating two-chamber heart with an analytic volume curve: the volume
+#                     stage runs on it by all three routes and is compared with the truth.
 SAMPLE ?= patients/sample
-.PHONY: sample sample-inputs
+PHANTOM ?= patients/phantom
+.PHONY: sample sample-inputs sample-mesh
 
 sample-inputs: $(SAMPLE)/truth.csv
+
+$(PHANTOM)/labels.mha:
+	$(BIN)/heart-phantom -o $@ --volumes $(PHANTOM)/exact_volumes.csv
+
+sample-mesh: $(PHANTOM)/labels.mha
+	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(PHANTOM) mesh
+	@echo "Mesh of $(PHANTOM) ($(PHANTOM)/mesh/quality.csv); exact cavities: $$(tail -1 $(PHANTOM)/exact_volumes.csv) mL (LV,RV,myocardium)"
+	@awk -F, 'NR>1{printf "  %-26s %s\n",$$1,$$2}' $(PHANTOM)/mesh/quality.csv
 
 $(SAMPLE)/truth.csv:
 	$(BIN)/heart-phantom --beating $(SAMPLE) --period 0.93 --frames 30
 
 # A second make reads the generated inputs' file lists.
-sample: sample-inputs
+sample: sample-inputs sample-mesh
 	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(SAMPLE) sample-report
 
 .PHONY: sample-report

@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git
+  build-essential cmake pkg-config git time
   libeigen3-dev
   libsuitesparse-dev libopenblas0-pthread libopenblas-pthread-dev
   libcgal-dev libgmp-dev libmpfr-dev libboost-dev

@@ -69,8 +69,8 @@ TEST_F(HeartVolumes, SurfaceSeriesMode) {
 
 TEST_F(HeartVolumes, DisplacementFieldAndPvdSeriesModesAgree) {
   const fs::path a = test::temp_dir() / "fields.csv", b = test::temp_dir() / "series.csv";
-  const std::string mesh = " --mesh " + (sample() / "mesh.vtu").string() + " --surfaces " +
-                           (sample() / "surfaces.vtp").string();
+  const std::string mesh = " --mesh " + (sample() / "mesh" / "mesh.vtu").string() + " --surfaces " +
+                           (sample() / "mesh" / "surfaces.vtp").string();
   auto r = test::run_tool("heart-volumes",
                           mesh + " --fields" + frames("fields", ".mha") + " --period 0.93 -o " + a.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -92,8 +92,8 @@ TEST_F(HeartVolumes, NiftiFieldsWithRasVectorsOption) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::string fields;
   for (int k = 0; k < 6; ++k) fields += fmt::format(" {}/fields/frame_{:03d}.nii.gz", dir.string(), k);
-  const std::string common = " --mesh " + (dir / "mesh.vtu").string() + " --surfaces " +
-                             (dir / "surfaces.vtp").string() + " --fields" + fields +
+  const std::string common = " --mesh " + (dir / "mesh" / "mesh.vtu").string() + " --surfaces " +
+                             (dir / "mesh" / "surfaces.vtp").string() + " --fields" + fields +
                              " --period 0.93 -o ";
   const fs::path lps = dir / "lps.csv", ras = dir / "ras.csv";
   ASSERT_EQ(test::run_tool("heart-volumes", common + lps.string()).exit_code, 0);
@@ -157,18 +157,18 @@ TEST_F(HeartVolumes, FieldWithWrongNumberOfComponents) {
   img.components = 1;
   img.data.resize(img.voxels());
   io::write_image(f, img);
-  expect_refused(" --mesh " + (sample() / "mesh.vtu").string() + " --surfaces " +
-                     (sample() / "surfaces.vtp").string() + " --fields " + f.string() + " " +
+  expect_refused(" --mesh " + (sample() / "mesh" / "mesh.vtu").string() + " --surfaces " +
+                     (sample() / "mesh" / "surfaces.vtp").string() + " --fields " + f.string() + " " +
                      f.string() + " " + f.string() + " --period 1",
                  "scalar.mha: a displacement field needs 3 components per voxel, the image has 1");
 }
 
 TEST_F(HeartVolumes, SurfacesWithoutTags) {
   const fs::path f = test::temp_dir() / "untagged.vtp";
-  SurfaceMesh s = io::read_surface(sample() / "surfaces.vtp");
+  SurfaceMesh s = io::read_surface(sample() / "mesh" / "surfaces.vtp");
   s.cell_data.clear();
   io::write_surface(f, s);
-  expect_refused(" --mesh " + (sample() / "mesh.vtu").string() + " --surfaces " + f.string() +
+  expect_refused(" --mesh " + (sample() / "mesh" / "mesh.vtu").string() + " --surfaces " + f.string() +
                      " --series " + (sample() / "series.pvd").string(),
                  "untagged.vtp: no array 'tag'");
 }

@@ -17,6 +17,8 @@
 #include <vtkNew.h>
 
 #include <cmath>
+#include <iostream>
+#include <sstream>
 #include <cstring>
 #include <unordered_map>
 
@@ -98,8 +100,15 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   // Seeds from every connected component of the image (CGAL's default initial points shoot
   // rays from the bounding box's centre and find nothing when that centre is in a cavity).
   C3t3 c3t3;
-  initialize_triangulation_from_gray_image(c3t3, domain, image, criteria, 0.5f,
-                                           float());
+  {
+    // CGAL's initialiser reports on std::cout; keep stdout clean for pipelines.
+    struct Silence {
+      std::ostringstream sink;
+      std::streambuf* saved = std::cout.rdbuf(sink.rdbuf());
+      ~Silence() { std::cout.rdbuf(saved); }
+    } silence;
+    initialize_triangulation_from_gray_image(c3t3, domain, image, criteria, 0.5f, float());
+  }
   if (c3t3.triangulation().number_of_vertices() == 0)
     fail_input("no myocardium found to seed the mesh (label {})", myo);
   CGAL::refine_mesh_3(

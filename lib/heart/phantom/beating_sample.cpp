@@ -111,8 +111,8 @@ void write_beating_sample(const fs::path& folder, const BeatingSampleOptions& o)
   }
 
   cli::OutputFiles out;
-  io::write_tet_mesh(out.add(folder / "mesh.vtu"), mesh);
-  io::write_surface(out.add(folder / "surfaces.vtp"), surfaces);
+  io::write_tet_mesh(out.add(folder / "mesh" / "mesh.vtu"), mesh);
+  io::write_surface(out.add(folder / "mesh" / "surfaces.vtp"), surfaces);
 
   const SurfaceMesh lv_surface = ellipsoid_surface(chambers[0].shell.endo,
                                                    o.surface_circumferential,

@@ -1,6 +1,6 @@
 #pragma once
 // Writes the bundled synthetic patient series (see beating.h) into a folder:
-//   mesh.vtu, surfaces.vtp         end-diastolic two-chamber mesh (region 1 LV, 2 RV) and its
+//   mesh/mesh.vtu, surfaces.vtp    end-diastolic two-chamber mesh (region 1 LV, 2 RV) and its
 //                                  tagged surfaces (1 LV endo, 2 RV endo, 3 epi, 4 base)
 //   fields/frame_NNN.mha           displacement field per frame (ITK convention, LPS mm,
 //                                  oblique grid), frame 0 included (zero)
