@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <fstream>
 #include <map>
 
 #include "heart/core/units.h"
@@ -140,6 +141,31 @@ TEST_F(HeartMesh, ThinWallLeakIsSealedAndReported) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("1 leaks sealed"), std::string::npos) << r.err;
   EXPECT_EQ(io::read_polylines(d / "rings.vtp").lines.size(), 4u);
+}
+
+TEST_F(HeartMesh, LandmarksNameTheValves) {
+  // Landmarks at the phantom's mitral and aortic channels, but swapped: the rings follow them.
+  const fs::path d = test::temp_dir();
+  std::ofstream(d / "landmarks.csv") << "valve,x_mm,y_mm,z_mm\naortic,-9,-3,23\nmitral,14,8,23\n";
+  const auto r = test::run_tool("heart-mesh", fmt::format("-q {}/phantom.mha -o {}/m.vtu --surfaces {}/s.vtp "
+                                                          "--target-cells 20000 --landmarks {}/landmarks.csv",
+                                                          m_->dir.string(), d.string(), d.string(), d.string()));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto rings = io::read_polylines(d / "rings.vtp");
+  for (std::size_t l = 0; l < rings.lines.size(); ++l) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k + 1 < rings.lines[l].size(); ++k) c += rings.points.col(rings.lines[l][k]);
+    c /= static_cast<double>(rings.lines[l].size() - 1);
+    const int valve = static_cast<int>(rings.cell_data.at("valve").values[l]);
+    if (valve == 1) {
+      EXPECT_GT(c.x(), 5e-3);  // "mitral" now at the aortic channel (x = 14 mm)
+    } else if (valve == 2) {
+      EXPECT_LT(c.x(), 0.0);  // "aortic" at the mitral channel (x = -9 mm)
+    }
+  }
+  std::ofstream(d / "bad.csv") << "valve,x_mm,y_mm,z_mm\nmitrale,0,0,0\n";
+  expect_refused((m_->dir / "phantom.mha").string() + " --landmarks " + (d / "bad.csv").string(),
+                 "valve 'mitrale' is not mitral, aortic, tricuspid or pulmonary");
 }
 
 TEST_F(HeartMesh, BadInput) {
