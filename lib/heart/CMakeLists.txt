@@ -5,6 +5,8 @@ add_library(heart STATIC
   cli/progress.cpp
   cli/tool.cpp
   core/units.cpp
+  ep/activation.cpp
+  ep/eikonal.cpp
   image/displacement_field.cpp
   io/csv.cpp
   io/files.cpp
