@@ -113,8 +113,15 @@ double EikonalSolver::local_update(int v, const std::vector<double>& T) const {
       if (a != v) o[n++] = a;
     const double t[3] = {T[o[0]], T[o[1]], T[o[2]]};
     const Eigen::Vector3d p[3] = {mesh_.points.col(o[0]), mesh_.points.col(o[1]), mesh_.points.col(o[2])};
-    if (std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]))
-      best = std::min(best, face_solve(x, p[0], p[1], p[2], t[0], t[1], t[2], K));
+    // The function minimised is convex on the face: an interior minimum is the face's minimum,
+    // and its edges and vertices need no look.
+    if (std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2])) {
+      const double f = face_solve(x, p[0], p[1], p[2], t[0], t[1], t[2], K);
+      if (std::isfinite(f)) {
+        best = std::min(best, f);
+        continue;
+      }
+    }
     for (int i = 0; i < 3; ++i) {
       const int j = (i + 1) % 3;
       if (std::isfinite(t[i]) && std::isfinite(t[j]))
