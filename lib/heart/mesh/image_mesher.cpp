@@ -35,18 +35,6 @@ using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_ta
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
 
-// Cell size as a field: finer in the myocardium than in the blood pools and outside.
-struct CellSize {
-  using FT = K::FT;
-  using Index = Domain::Index;
-  double myo, other;
-  int myo_label;
-  FT operator()(const K::Point_3&, int, const Index& index) const {
-    const auto* sub = boost::get<Domain::Subdomain_index>(&index);
-    return sub && *sub == myo_label ? myo : other;
-  }
-};
-
 }  // namespace
 
 LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteria& c) {
@@ -93,10 +81,10 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
       CGAL::parameters::relative_error_bound = 1e-6, CGAL::parameters::p_rng = &rng);
   namespace p = CGAL::parameters;
   const double mm = units::mm;
-  CellSize size{c.cell_size / mm, c.cell_size * c.pool_cell_factor / mm, 1};
   Criteria criteria(p::facet_angle = c.facet_angle_deg, p::facet_size = c.facet_size / mm,
                     p::facet_distance = c.facet_distance / mm,
-                    p::cell_radius_edge_ratio = c.cell_radius_edge_ratio, p::cell_size = size);
+                    p::cell_radius_edge_ratio = c.cell_radius_edge_ratio,
+                    p::cell_size = c.cell_size / mm);
   // Seeds from every connected component of the image (CGAL's default initial points shoot
   // rays from the bounding box's centre and find nothing when that centre is in a cavity).
   C3t3 c3t3;

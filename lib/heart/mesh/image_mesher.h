@@ -1,7 +1,8 @@
 #pragma once
-// Tetrahedral meshing of a labelled image with CGAL Mesh_3 (Labeled_mesh_domain_3): every
-// label is a subdomain; the myocardium's tetrahedra are kept, with the label found across each
-// of their boundary faces. Sequential, seeded, no time limits: the same image gives the same mesh.
+// Tetrahedral meshing of the myocardium of a labelled image with CGAL Mesh_3: the 0.5 level set
+// of its smoothed indicator (a gray-image domain), seeded from the image's components, with
+// the label found across each boundary face. Sequential, seeded, no time limits: the same
+// image gives the same mesh.
 #include <vector>
 
 #include "heart/image/image.h"
@@ -14,8 +15,7 @@ struct MeshingCriteria {
   double facet_size = 3e-3;       // m
   double facet_distance = 0.5e-3;  // m
   double cell_radius_edge_ratio = 3;
-  double cell_size = 3e-3;         // m, in the myocardium
-  double pool_cell_factor = 3;     // cells in the other labels may be this much larger
+  double cell_size = 3e-3;         // m
   bool perturb = true, exude = true, lloyd = false, odt = false;
   bool manifold = true;  // refine until the myocardium's boundary is a manifold
   // m, Gaussian standard deviation on the myocardium's indicator; negative: automatic,
