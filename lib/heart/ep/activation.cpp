@@ -115,12 +115,7 @@ io::Table activation_summary(const Activation& a, const SurfaceMesh* surfaces) {
       rows.emplace_back(std::string("mean_activation_") + name + "_ms", m / nodes.size() / ms);
     }
   }
-  io::Table t;
-  std::vector<std::string> names, values;
-  for (const auto& [n, v] : rows) names.push_back(n), values.push_back(io::format_number(v, 8));
-  t.add_text("quantity", names);
-  t.add_text("value", values);
-  return t;
+  return io::quantity_table(rows);
 }
 
 }  // namespace heart

@@ -83,6 +83,15 @@ void Table::add_row(const std::vector<std::string>& cells) {
   for (std::size_t i = 0; i < cells.size(); ++i) cells_[i].push_back(cells[i]);
 }
 
+Table quantity_table(const std::vector<std::pair<std::string, double>>& rows, int digits) {
+  Table t;
+  std::vector<std::string> names, values;
+  for (const auto& [n, v] : rows) names.push_back(n), values.push_back(format_number(v, digits));
+  t.add_text("quantity", names);
+  t.add_text("value", values);
+  return t;
+}
+
 std::string format_number(double v, int digits) { return fmt::format("{:.{}g}", v, digits); }
 
 Table read_csv(const std::filesystem::path& path) {

@@ -2,6 +2,7 @@
 // CSV tables with a header row; units live in the column names (t_s, V_LV_mL, q_LV_mL_s).
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace heart::io {
@@ -29,7 +30,10 @@ class Table {
   void set_columns(std::vector<std::string> names);
   void add_row(const std::vector<std::string>& cells);
 
-  friend Table read_csv(const std::filesystem::path& path);
+  friend // A two-column report, quantity,value (units in the quantity names), one row per pair.
+Table quantity_table(const std::vector<std::pair<std::string, double>>& rows, int digits = 8);
+
+Table read_csv(const std::filesystem::path& path);
 
  private:
   std::size_t index(const std::string& name) const;
@@ -39,6 +43,9 @@ class Table {
   std::vector<std::vector<std::string>> cells_;  // column-major
   std::vector<int> line_numbers_;                 // file line of each row, for messages
 };
+
+// A two-column report, quantity,value (units in the quantity names), one row per pair.
+Table quantity_table(const std::vector<std::pair<std::string, double>>& rows, int digits = 8);
 
 Table read_csv(const std::filesystem::path& path);
 void write_csv(const std::filesystem::path& path, const Table& table);

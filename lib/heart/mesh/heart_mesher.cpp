@@ -116,12 +116,7 @@ io::Table quality_table(const HeartMesh& m) {
       {"sealed_leaks", double(m.preprocess.sealed_leaks)},
       {"sealed_voxels", double(m.preprocess.sealed_voxels)},
   };
-  io::Table t;
-  std::vector<std::string> names, values;
-  for (const auto& [n, v] : rows) names.push_back(n), values.push_back(io::format_number(v, 8));
-  t.add_text("quantity", names);
-  t.add_text("value", values);
-  return t;
+  return io::quantity_table(rows);
 }
 
 void log_quality(const HeartMesh& m) {
