@@ -30,10 +30,7 @@ class Table {
   void set_columns(std::vector<std::string> names);
   void add_row(const std::vector<std::string>& cells);
 
-  friend // A two-column report, quantity,value (units in the quantity names), one row per pair.
-Table quantity_table(const std::vector<std::pair<std::string, double>>& rows, int digits = 8);
-
-Table read_csv(const std::filesystem::path& path);
+  friend Table read_csv(const std::filesystem::path& path);
 
  private:
   std::size_t index(const std::string& name) const;
