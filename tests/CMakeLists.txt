@@ -23,6 +23,8 @@ heart_test(test_observe observe/test_curve.cpp observe/test_observations.cpp)
 heart_test(test_linalg linalg/test_sparse_cholesky.cpp)
 heart_test(test_phantom phantom/test_phantom.cpp)
 heart_test(test_ep ep/test_eikonal.cpp)
+heart_test(test_fibres fibres/test_fibres.cpp)
+add_dependencies(test_fibres heart-phantom heart-mesh)
 heart_test(test_tools tools/test_heart_volumes.cpp tools/test_heart_observe.cpp
            tools/test_heart_mesh.cpp tools/test_heart_activate.cpp)
 add_dependencies(test_tools heart-volumes heart-observe heart-phantom heart-mesh heart-activate)

@@ -1,4 +1,4 @@
-foreach(tool heart-volumes heart-observe heart-phantom heart-mesh heart-activate)
+foreach(tool heart-volumes heart-observe heart-phantom heart-mesh heart-activate heart-fibres)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE heart)
 endforeach()

@@ -7,6 +7,8 @@ add_library(heart STATIC
   core/units.cpp
   ep/activation.cpp
   ep/eikonal.cpp
+  fibres/laplace.cpp
+  fibres/rule_based.cpp
   image/displacement_field.cpp
   io/csv.cpp
   io/files.cpp
