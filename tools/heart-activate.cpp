@@ -29,13 +29,16 @@ int main(int argc, char** argv) {
   app.add_option("--onsets", onsets_path, "Onsets CSV")->required();
   app.add_option("--surfaces", surfaces_path, "surfaces.vtp, for region onsets and summaries");
   app.add_option("-o,--output", output, "mesh.vtu to write")->required();
-  app.add_option("--velocity", velocity_mm_s, "Conduction velocity along fibres, mm/s")->capture_default_str();
+  app.add_option("--velocity", velocity_mm_s, "Conduction velocity along fibres, mm/s")
+      ->capture_default_str();
   app.add_option("--anisotropy", r, "Anisotropy ratio r in (0, 1]")->capture_default_str();
   double onset_radius_mm = 2;
-  app.add_option("--onset-radius", onset_radius_mm, "Exact times within this distance of onset points, mm")
+  app.add_option("--onset-radius", onset_radius_mm,
+                 "Exact times within this distance of onset points, mm")
       ->capture_default_str();
   app.add_option("--apd-max", apd_max_ms, "Restitution APD_max, ms")->capture_default_str();
-  app.add_option("--restitution-tau", tau_ms, "Restitution time constant, ms")->capture_default_str();
+  app.add_option("--restitution-tau", tau_ms, "Restitution time constant, ms")
+      ->capture_default_str();
   app.add_option("--period", period_s, "Heart period, s")->capture_default_str();
   app.add_option("--summary", summary, "Summary CSV (quantity,value)");
   return tool.run(argc, argv, [&] {
@@ -47,21 +50,25 @@ int main(int argc, char** argv) {
     const EikonalMedium medium{velocity_mm_s * units::mm, r, onset_radius_mm * units::mm};
     const Restitution rest{apd_max_ms * units::ms, tau_ms * units::ms, period_s};
     const auto start = std::chrono::steady_clock::now();
-    const Activation a = activate(mesh, surfaces ? &*surfaces : nullptr, onsets, medium, rest, mesh_path);
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const Activation a =
+        activate(mesh, surfaces ? &*surfaces : nullptr, onsets, medium, rest, mesh_path);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     DataArray act{1, false, {}}, rep{1, false, {}};
     for (double t : a.depolarisation) act.values.push_back(t / units::ms);
     for (double t : a.repolarisation) rep.values.push_back(t / units::ms);
     mesh.point_data["activation_ms"] = std::move(act);
     mesh.point_data["repolarisation_ms"] = std::move(rep);
     const auto [lo, hi] = std::minmax_element(a.depolarisation.begin(), a.depolarisation.end());
-    spdlog::info("activation {:.1f} to {:.1f} ms ({} local solves for {} nodes, {:.2f} s); APD "
-                 "{:.1f} ms after {} beats",
-                 *lo / units::ms, *hi / units::ms, a.local_solves, mesh.points.cols(), seconds,
-                 a.apd / units::ms, a.restitution_beats);
+    spdlog::info(
+        "activation {:.1f} to {:.1f} ms ({} local solves for {} nodes, {:.2f} s); APD "
+        "{:.1f} ms after {} beats",
+        *lo / units::ms, *hi / units::ms, a.local_solves, mesh.points.cols(), seconds,
+        a.apd / units::ms, a.restitution_beats);
     cli::OutputFiles out;
     io::write_tet_mesh(out.add(output), mesh);
-    if (!summary.empty()) io::write_csv(out.add(summary), activation_summary(a, surfaces ? &*surfaces : nullptr));
+    if (!summary.empty())
+      io::write_csv(out.add(summary), activation_summary(a, surfaces ? &*surfaces : nullptr));
     out.commit();
   });
 }

@@ -22,8 +22,10 @@ int main(int argc, char** argv) {
   app.add_option("--surfaces", surfaces_path, "surfaces.vtp (tags 1, 3, optionally 2; point valve)")
       ->required();
   app.add_option("-o,--output", output, "mesh.vtu to write")->required();
-  app.add_option("--endo-angle", o.endo_angle, "Helix angle at the endocardium, deg")->capture_default_str();
-  app.add_option("--epi-angle", o.epi_angle, "Helix angle at the epicardium, deg")->capture_default_str();
+  app.add_option("--endo-angle", o.endo_angle, "Helix angle at the endocardium, deg")
+      ->capture_default_str();
+  app.add_option("--epi-angle", o.epi_angle, "Helix angle at the epicardium, deg")
+      ->capture_default_str();
   return tool.run(argc, argv, [&] {
     using namespace heart;
     TetMesh mesh = io::read_tet_mesh(mesh_path);

@@ -28,7 +28,8 @@ int main(int argc, char** argv) {
   std::string image_path, mesh_path, surfaces_path, rings_path, quality_path, labels_text,
       landmarks_path;
   heart::MeshingCriteria c;
-  double facet_size = c.facet_size / heart::units::mm, facet_distance = c.facet_distance / heart::units::mm,
+  double facet_size = c.facet_size / heart::units::mm,
+         facet_distance = c.facet_distance / heart::units::mm,
          cell_size = c.cell_size / heart::units::mm;
   std::optional<int> target;
   std::optional<double> resample;
@@ -41,13 +42,16 @@ int main(int argc, char** argv) {
   app.add_option("--labels", labels_text, "Label values, e.g. myo=1,lv=2,rv=3");
   app.add_option("--landmarks", landmarks_path, "CSV valve,x_mm,y_mm,z_mm naming the valves");
   app.add_option("--target-cells", target, "Choose sizes to land near N tetrahedra (within 25%)");
-  app.add_option("--facet-angle", c.facet_angle_deg, "Minimum facet angle, deg")->capture_default_str();
+  app.add_option("--facet-angle", c.facet_angle_deg, "Minimum facet angle, deg")
+      ->capture_default_str();
   app.add_option("--facet-size", facet_size, "Maximum facet size, mm")->capture_default_str();
-  app.add_option("--facet-distance", facet_distance, "Maximum facet distance to the label surface, mm")
+  app.add_option("--facet-distance", facet_distance,
+                 "Maximum facet distance to the label surface, mm")
       ->capture_default_str();
   app.add_option("--cell-ratio", c.cell_radius_edge_ratio, "Maximum cell radius-edge ratio")
       ->capture_default_str();
-  app.add_option("--cell-size", cell_size, "Maximum cell size in the myocardium, mm")->capture_default_str();
+  app.add_option("--cell-size", cell_size, "Maximum cell size in the myocardium, mm")
+      ->capture_default_str();
   app.add_option("--optimisers", optimisers, "Any of perturb, exude, lloyd, odt")
       ->check(CLI::IsMember({"perturb", "exude", "lloyd", "odt", "none"}))
       ->delimiter(',')

@@ -76,10 +76,9 @@ int main(int argc, char** argv) {
       const auto ref_values = named_values(observe(r));
       for (std::size_t i = 0; i < values.size(); ++i) {
         const double denom = std::abs(ref_values[i].value);
-        errors.emplace_back(side + "_" + values[i].name + "_rel_err_pct",
-                            denom > 0 ? 100 * std::abs(values[i].value - ref_values[i].value) /
-                                            denom
-                                      : 0.0);
+        errors.emplace_back(
+            side + "_" + values[i].name + "_rel_err_pct",
+            denom > 0 ? 100 * std::abs(values[i].value - ref_values[i].value) / denom : 0.0);
       }
       if (!shift) {
         if (non_periodic) fail_input("a time shift needs periodic curves, not --non-periodic");

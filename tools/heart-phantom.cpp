@@ -1,6 +1,6 @@
 // heart-phantom: synthetic patients and benchmark geometries.
-#include <Eigen/Geometry>
 #include <spdlog/spdlog.h>
+#include <Eigen/Geometry>
 
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
@@ -63,7 +63,8 @@ int main(int argc, char** argv) {
   double field_spacing_mm = o.field_spacing / heart::units::mm;
   app.add_option("-o,--output", output, "Image (.mha, .nii.gz) or mesh (.vtu) to write");
   app.add_option("--voxel", voxel, "Voxel size in mm: one value or x,y,z")->capture_default_str();
-  app.add_option("--scale", scale, "Scale factor on every length of the heart")->capture_default_str();
+  app.add_option("--scale", scale, "Scale factor on every length of the heart")
+      ->capture_default_str();
   app.add_option("--rotate", rotate_deg, "Rotate the image grid by this angle (deg) about (1,1,1)");
   app.add_option("--labels", labels_text, "Label values, e.g. myo=1,lv=2,rv=3");
   app.add_option("--volumes", volumes_path, "CSV of the exact cavity and wall volumes");
@@ -102,7 +103,8 @@ int main(int argc, char** argv) {
                    m.mesh.points.cols());
     } else if (!slab.empty()) {
       const Eigen::Vector3d size = parse_triplet(slab, 'x', "--slab") * units::mm;
-      const TetMesh m = phantom::slab(size, spacing_mm * units::mm, parse_triplet(fibre, ',', "--fibre"));
+      const TetMesh m =
+          phantom::slab(size, spacing_mm * units::mm, parse_triplet(fibre, ',', "--fibre"));
       io::write_tet_mesh(out.add(output), m);
       spdlog::info("slab: {} tetrahedra, {} points", m.tets.size(), m.points.cols());
     } else {
@@ -121,10 +123,11 @@ int main(int argc, char** argv) {
           shape, labels, parse_triplet(voxel, ',', "--voxel") * units::mm, direction);
       io::write_image(out.add(output), img);
       const auto v = phantom::volumes(shape);
-      spdlog::info("phantom {}x{}x{} voxels; exact volumes: LV cavity {:.1f} mL, RV cavity {:.1f} "
-                   "mL, myocardium {:.1f} mL (valve channels included in the cavities)",
-                   img.size[0], img.size[1], img.size[2], v.lv / units::mL, v.rv / units::mL,
-                   v.myocardium / units::mL);
+      spdlog::info(
+          "phantom {}x{}x{} voxels; exact volumes: LV cavity {:.1f} mL, RV cavity {:.1f} "
+          "mL, myocardium {:.1f} mL (valve channels included in the cavities)",
+          img.size[0], img.size[1], img.size[2], v.lv / units::mL, v.rv / units::mL,
+          v.myocardium / units::mL);
       if (!volumes_path.empty()) {
         io::Table t;
         t.add("LV_cavity_mL", {v.lv / units::mL});

@@ -15,10 +15,11 @@
 namespace {
 
 void log_report(const std::string& what, const heart::SurfaceReport& r) {
-  spdlog::info("{}: {} patch(es), {} component(s), {} opening(s), {} welded vertices, {} "
-               "flipped and {} dropped triangles",
-               what, r.patches, r.components, r.openings, r.welded_vertices, r.flipped_triangles,
-               r.dropped_triangles);
+  spdlog::info(
+      "{}: {} patch(es), {} component(s), {} opening(s), {} welded vertices, {} "
+      "flipped and {} dropped triangles",
+      what, r.patches, r.components, r.openings, r.welded_vertices, r.flipped_triangles,
+      r.dropped_triangles);
 }
 
 }  // namespace
@@ -131,10 +132,11 @@ int main(int argc, char** argv) {
         for (const auto& e : entries) {
           const TetMesh m = io::read_tet_mesh(e.file);
           if (m.points.cols() != mesh.points.cols() || m.tets != mesh.tets)
-            fail_input("{}: {} points and {} tetrahedra, {} has {} and {}, with the same "
-                       "connectivity expected",
-                       e.file.string(), m.points.cols(), m.tets.size(), mesh_path,
-                       mesh.points.cols(), mesh.tets.size());
+            fail_input(
+                "{}: {} points and {} tetrahedra, {} has {} and {}, with the same "
+                "connectivity expected",
+                e.file.string(), m.points.cols(), m.tets.size(), mesh_path, mesh.points.cols(),
+                mesh.tets.size());
           Points moved(3, static_cast<Eigen::Index>(used.size()));
           for (std::size_t i = 0; i < used.size(); ++i) moved.col(i) = m.points.col(used[i]);
           add_frame(moved);
@@ -151,9 +153,10 @@ int main(int argc, char** argv) {
       spdlog::info("{}: {} frames, volume {:.2f} to {:.2f} mL", v.name, v.volume.size(),
                    *lo / units::mL, *hi / units::mL);
       if (*lo <= 0)
-        fail_input("{} volume is not positive ({:.3f} mL) in some frame: the surface folds "
-                     "through itself",
-                     v.name, *lo / units::mL);
+        fail_input(
+            "{} volume is not positive ({:.3f} mL) in some frame: the surface folds "
+            "through itself",
+            v.name, *lo / units::mL);
     }
     cli::OutputFiles out;
     io::write_csv(out.add(output), volume_table(times, beat, ventricles));

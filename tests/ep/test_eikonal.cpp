@@ -78,8 +78,8 @@ TEST(Eikonal, PointSourceConvergesUnderRefinement) {
   // Max relative error over the 20 x 7 x 3 mm slab, source at its centre, exact values within
   // 2 mm. First order: halving h about halves the error. (Measured at 0.25 mm: 2.2% for r = 1,
   // 3.1% for r = 0.2 along x, under 2% for r = 0.2 oblique; the issue asks under 2% for all.)
-  for (const Case& c : {Case{0.25, 1.0, {1, 0, 0}}, Case{0.25, 0.2, {1, 0, 0}},
-                        Case{0.25, 0.2, kOblique}}) {
+  for (const Case& c :
+       {Case{0.25, 1.0, {1, 0, 0}}, Case{0.25, 0.2, {1, 0, 0}}, Case{0.25, 0.2, kOblique}}) {
     const double fine = point_source_error(c);
     const double coarse = point_source_error({2 * c.spacing, c.r, c.fibre});
     EXPECT_LT(fine, 0.65 * coarse) << "no convergence: " << coarse << " -> " << fine;

@@ -23,9 +23,14 @@ struct Phantom {
 const Phantom& phantom_fibres() {
   static const Phantom p = [] {
     const fs::path d = test::temp_dir();
-    EXPECT_EQ(test::run_tool("heart-phantom", fmt::format("-q -o {}/p.mha", d.string())).exit_code, 0);
-    EXPECT_EQ(test::run_tool("heart-mesh", fmt::format("-q {0}/p.mha -o {0}/m.vtu --surfaces {0}/s.vtp "
-                                                       "--target-cells 40000", d.string())).exit_code, 0);
+    EXPECT_EQ(test::run_tool("heart-phantom", fmt::format("-q -o {}/p.mha", d.string())).exit_code,
+              0);
+    EXPECT_EQ(
+        test::run_tool("heart-mesh", fmt::format("-q {0}/p.mha -o {0}/m.vtu --surfaces {0}/s.vtp "
+                                                 "--target-cells 40000",
+                                                 d.string()))
+            .exit_code,
+        0);
     Phantom out{io::read_tet_mesh(d / "m.vtu"), io::read_surface(d / "s.vtp"), {}};
     out.field = rule_based_fibres(out.mesh, out.surfaces, {}, "s.vtp");
     return out;
@@ -83,10 +88,10 @@ TEST(Fibres, TransmuralRulesInTheSeptumAndRvFreeWall) {
     EXPECT_GT(n, 0) << x0;
     return n ? s / n : -1;
   };
-  EXPECT_GT(mean_e(-37e-3, -34e-3), 0.7);   // LV free wall, epicardial side
-  EXPECT_LT(mean_e(-30e-3, -27e-3), 0.3);   // LV free wall, endocardial side
-  EXPECT_LT(mean_e(27e-3, 30e-3), 0.3);     // septum, LV side
-  EXPECT_GT(mean_e(34e-3, 37e-3), 0.7);     // septum, RV side
+  EXPECT_GT(mean_e(-37e-3, -34e-3), 0.7);     // LV free wall, epicardial side
+  EXPECT_LT(mean_e(-30e-3, -27e-3), 0.3);     // LV free wall, endocardial side
+  EXPECT_LT(mean_e(27e-3, 30e-3), 0.3);       // septum, LV side
+  EXPECT_GT(mean_e(34e-3, 37e-3), 0.7);       // septum, RV side
   EXPECT_LT(mean_e(75.5e-3, 77.5e-3), 0.45);  // RV free wall, endocardial side
   EXPECT_GT(mean_e(78.5e-3, 80.5e-3), 0.55);  // RV free wall, epicardial side
 }

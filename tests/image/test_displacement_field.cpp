@@ -17,7 +17,8 @@ Image affine_field(const Eigen::Matrix3d& A, const Eigen::Vector3d& c, bool ras_
   Image img;
   img.size = {12, 10, 9};
   img.spacing = Eigen::Vector3d(3, 3.5, 4) * units::mm;
-  img.direction = Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.5).normalized()).toRotationMatrix();
+  img.direction =
+      Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.5).normalized()).toRotationMatrix();
   img.origin = Eigen::Vector3d(-20, -15, -18) * units::mm;
   img.components = 3;
   img.data.resize(img.voxels() * 3);
@@ -27,7 +28,8 @@ Image affine_field(const Eigen::Matrix3d& A, const Eigen::Vector3d& c, bool ras_
         const Eigen::Vector3d p = img.index_to_point(Eigen::Vector3d(i, j, k));
         Eigen::Vector3d u = (A - Eigen::Matrix3d::Identity()) * (p - c) / units::mm;
         if (ras_vectors) u.head<2>() *= -1;
-        for (int a = 0; a < 3; ++a) img.data[3 * img.offset(i, j, k) + a] = static_cast<float>(u[a]);
+        for (int a = 0; a < 3; ++a)
+          img.data[3 * img.offset(i, j, k) + a] = static_cast<float>(u[a]);
       }
   return img;
 }
@@ -84,8 +86,9 @@ TEST(DisplacementField, WrongComponentsOrPointsOutsideAreInputErrors) {
   scalar.size = {2, 2, 2};
   scalar.data.assign(8, 0);
   EXPECT_THROW(DisplacementField(scalar, VectorFrame::LPS, "s.mha"), InputError);
-  const DisplacementField f(affine_field(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), false),
-                            VectorFrame::LPS, "f.mha");
+  const DisplacementField f(
+      affine_field(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), false), VectorFrame::LPS,
+      "f.mha");
   Points far(3, 1);
   far.col(0) = Eigen::Vector3d(1, 1, 1);  // 1 m away
   try {

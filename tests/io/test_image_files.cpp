@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include <Eigen/Geometry>
 #include <nifti2_io.h>
+#include <Eigen/Geometry>
 
 #include <fstream>
 

@@ -27,16 +27,17 @@ std::string message_of(const std::string& yaml) {
 }  // namespace
 
 TEST(Parameters, UnitsDefaultsAndNesting) {
-  const auto p = io::parse_parameters("active:\n  sigma0: 10 MPa\nP_at0: 7.5 mmHg\n", "p.yaml",
-                                      schema());
+  const auto p =
+      io::parse_parameters("active:\n  sigma0: 10 MPa\nP_at0: 7.5 mmHg\n", "p.yaml", schema());
   EXPECT_DOUBLE_EQ(p.si("active.sigma0"), 10e6);
   EXPECT_NEAR(p.si("P_at0"), 999.9, 0.1);
   EXPECT_DOUBLE_EQ(p.si("circulation.R_p"), 100e6);  // default
 }
 
 TEST(Parameters, ErrorsNameFileLineAndKey) {
-  EXPECT_NE(message_of("active:\n  sigma1: 3\n").find("p.yaml:2: unknown parameter 'active.sigma1'"),
-            std::string::npos);
+  EXPECT_NE(
+      message_of("active:\n  sigma1: 3\n").find("p.yaml:2: unknown parameter 'active.sigma1'"),
+      std::string::npos);
   EXPECT_NE(message_of("P_at0: 9 kPa\n").find("p.yaml:1"), std::string::npos);
   EXPECT_NE(message_of("P_at0: 9 kPa\n").find("outside"), std::string::npos);
   EXPECT_NE(message_of("P_at0: 1 mm\n").find("'P_at0'"), std::string::npos);

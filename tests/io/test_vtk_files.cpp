@@ -47,8 +47,8 @@ TEST(VtkFiles, SurfaceInXmlAndBothLegacyVersions) {
   s.triangles = {{0, 1, 2}, {1, 3, 2}};
   s.cell_data["tag"] = {1, true, {1, 2}};
   const auto dir = test::temp_dir();
-  for (const auto& [name, version] : {std::pair{"s.vtp", 0}, std::pair{"s42.vtk", 42},
-                                      std::pair{"s51.vtk", 51}}) {
+  for (const auto& [name, version] :
+       {std::pair{"s.vtp", 0}, std::pair{"s42.vtk", 42}, std::pair{"s51.vtk", 51}}) {
     io::write_surface(dir / name, s, version ? version : 42);
     const SurfaceMesh r = io::read_surface(dir / name);
     EXPECT_TRUE(r.points.isApprox(s.points)) << name;

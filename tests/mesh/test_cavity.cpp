@@ -21,7 +21,8 @@ std::pair<Cavity, Points> band(double a, double c, double z_lo, double z_hi, int
     const double z = z_lo + (z_hi - z_lo) * i / nz;
     const double r = a * std::sqrt(1 - z * z / (c * c));
     for (int k = 0; k < nt; ++k)
-      x.col(i * nt + k) = Eigen::Vector3d(r * std::cos(2 * kPi * k / nt), r * std::sin(2 * kPi * k / nt), z);
+      x.col(i * nt + k) =
+          Eigen::Vector3d(r * std::cos(2 * kPi * k / nt), r * std::sin(2 * kPi * k / nt), z);
   }
   Cavity cav;
   auto id = [&](int i, int k) { return i * nt + (k % nt); };

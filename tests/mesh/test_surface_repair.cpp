@@ -93,8 +93,9 @@ TEST(SurfaceRepair, MoebiusStripCannotBeOriented) {
     const double u = 2 * pi * k / n;
     for (int s = 0; s < 2; ++s) {
       const double w = s ? 0.3 : -0.3;
-      x.col(2 * k + s) = Eigen::Vector3d((1 + w * std::cos(u / 2)) * std::cos(u),
-                                         (1 + w * std::cos(u / 2)) * std::sin(u), w * std::sin(u / 2));
+      x.col(2 * k + s) =
+          Eigen::Vector3d((1 + w * std::cos(u / 2)) * std::cos(u),
+                          (1 + w * std::cos(u / 2)) * std::sin(u), w * std::sin(u / 2));
     }
   }
   std::vector<Triangle> t;

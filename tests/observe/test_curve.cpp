@@ -9,7 +9,9 @@ using namespace heart;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 // V(t) = 100 + 20 cos(w t) + 5 sin(2 w t), T = 0.9 s
-double V(double t) { return 100 + 20 * std::cos(2 * kPi * t / 0.9) + 5 * std::sin(4 * kPi * t / 0.9); }
+double V(double t) {
+  return 100 + 20 * std::cos(2 * kPi * t / 0.9) + 5 * std::sin(4 * kPi * t / 0.9);
+}
 double dV(double t) {
   const double w = 2 * kPi / 0.9;
   return -20 * w * std::sin(w * t) + 10 * w * std::cos(2 * w * t);
@@ -53,7 +55,8 @@ TEST(Curve, FourierFitIsExactForATrigonometricCurve) {
 
 TEST(Curve, ResampleFramesOfAFineCurve) {
   Curve fine;
-  for (int k = 0; k <= 1200; ++k) fine.t.push_back(0.9 * k / 1200), fine.v.push_back(V(fine.t.back()));
+  for (int k = 0; k <= 1200; ++k)
+    fine.t.push_back(0.9 * k / 1200), fine.v.push_back(V(fine.t.back()));
   const Curve frames = resample_frames(fine, 30);  // non-periodic fine curve over [0, T]
   ASSERT_EQ(frames.t.size(), 30u);
   EXPECT_DOUBLE_EQ(*frames.period, 0.9);

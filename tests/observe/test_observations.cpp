@@ -16,7 +16,8 @@ TEST(Observations, AnalyticBeatCurve) {
   const double V0 = 125 * units::mL, T = law.period, pi = std::acos(-1.0);
   for (int n : {30, 300}) {
     Curve c;
-    for (int k = 0; k < n; ++k) c.t.push_back(k * T / n), c.v.push_back(V0 * law.fraction(c.t.back()));
+    for (int k = 0; k < n; ++k)
+      c.t.push_back(k * T / n), c.v.push_back(V0 * law.fraction(c.t.back()));
     c.period = T;
     const Observations o = observe(flow_curve(c, {}));
     const double q_max = law.ef * V0 * pi / (2 * 0.30 * T);

@@ -25,10 +25,10 @@ TEST(BiventricularPhantom, RealisticEndDiastolicDimensions) {
   EXPECT_EQ(s.at({32 * mm, 0, 0}), phantom::Tissue::Myocardium);   // LV free wall... septum side
   EXPECT_EQ(s.at({-32 * mm, 0, 0}), phantom::Tissue::Myocardium);  // LV free wall
   EXPECT_EQ(s.at({-38 * mm, 0, 0}), phantom::Tissue::Background);
-  EXPECT_EQ(s.at({50 * mm, 0, 0}), phantom::Tissue::RVBlood);      // RV cavity beyond the septum
-  EXPECT_EQ(s.at({78 * mm, 0, 0}), phantom::Tissue::Myocardium);   // RV free wall (76-80 mm)
+  EXPECT_EQ(s.at({50 * mm, 0, 0}), phantom::Tissue::RVBlood);     // RV cavity beyond the septum
+  EXPECT_EQ(s.at({78 * mm, 0, 0}), phantom::Tissue::Myocardium);  // RV free wall (76-80 mm)
   EXPECT_EQ(s.at({81 * mm, 0, 0}), phantom::Tissue::Background);
-  EXPECT_EQ(s.at({0, 0, -71 * mm}), phantom::Tissue::Myocardium);  // apex
+  EXPECT_EQ(s.at({0, 0, -71 * mm}), phantom::Tissue::Myocardium);          // apex
   EXPECT_EQ(s.at({-9 * mm, -3 * mm, 22 * mm}), phantom::Tissue::LVBlood);  // mitral channel
   EXPECT_EQ(s.at({0, -20 * mm, 22 * mm}), phantom::Tissue::Myocardium);    // basal cap
   EXPECT_EQ(s.at({0, 0, 24 * mm}), phantom::Tissue::Background);

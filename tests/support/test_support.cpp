@@ -35,8 +35,7 @@ fs::path temp_dir() {
 
 RunResult run_tool(const std::string& tool, const std::string& args) {
   const fs::path err = temp_dir() / "stderr.txt";
-  const std::string cmd =
-      fmt::format("{}/{} {} 2> {}", HEART_TOOLS_DIR, tool, args, err.string());
+  const std::string cmd = fmt::format("{}/{} {} 2> {}", HEART_TOOLS_DIR, tool, args, err.string());
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, read_text(err)};
 }

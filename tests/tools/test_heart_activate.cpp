@@ -16,7 +16,9 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path slab(const fs::path& d) {
-  const auto r = test::run_tool("heart-phantom", fmt::format("-q --slab 6x3x2 --spacing 0.5 --fibre 1,0,0 -o {}/slab.vtu", d.string()));
+  const auto r = test::run_tool(
+      "heart-phantom",
+      fmt::format("-q --slab 6x3x2 --spacing 0.5 --fibre 1,0,0 -o {}/slab.vtu", d.string()));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return d / "slab.vtu";
 }

@@ -28,15 +28,17 @@ class HeartMesh : public ::testing::Test {
   static void SetUpTestSuite() {
     m_ = new Meshed{test::temp_dir()};
     const auto d = m_->dir;
-    auto r = test::run_tool("heart-phantom", fmt::format("-q -o {}/phantom.mha --volumes {}/exact.csv",
-                                                         d.string(), d.string()));
+    auto r = test::run_tool(
+        "heart-phantom",
+        fmt::format("-q -o {}/phantom.mha --volumes {}/exact.csv", d.string(), d.string()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const io::Table exact = io::read_csv(d / "exact.csv");
     m_->exact_lv = exact.numbers("LV_cavity_mL")[0];
     m_->exact_rv = exact.numbers("RV_cavity_mL")[0];
-    r = test::run_tool("heart-mesh", fmt::format("-q {0}/phantom.mha -o {0}/mesh.vtu --surfaces "
-                                                 "{0}/surfaces.vtp --target-cells 20000 --quality {0}/q.csv",
-                                                 d.string()));
+    r = test::run_tool("heart-mesh",
+                       fmt::format("-q {0}/phantom.mha -o {0}/mesh.vtu --surfaces "
+                                   "{0}/surfaces.vtp --target-cells 20000 --quality {0}/q.csv",
+                                   d.string()));
     ASSERT_EQ(r.exit_code, 0) << r.err;
   }
   static void TearDownTestSuite() { delete m_; }
@@ -55,9 +57,11 @@ Meshed* HeartMesh::m_ = nullptr;
 
 void expect_refused(const std::string& args, const std::string& message) {
   const fs::path out = test::temp_dir();
-  const auto r = test::run_tool("heart-mesh", args + fmt::format(" -o {0}/m.vtu --surfaces {0}/s.vtp", out.string()));
+  const auto r = test::run_tool(
+      "heart-mesh", args + fmt::format(" -o {0}/m.vtu --surfaces {0}/s.vtp", out.string()));
   EXPECT_EQ(r.exit_code, 2) << r.err;
-  EXPECT_NE(r.err.find(message), std::string::npos) << "expected '" << message << "' in:\n" << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << "expected '" << message << "' in:\n"
+                                                    << r.err;
   EXPECT_FALSE(fs::exists(out / "m.vtu"));
   EXPECT_FALSE(fs::exists(out / "s.vtp"));
 }
@@ -92,9 +96,10 @@ TEST_F(HeartMesh, TagsRingsVolumesAndQuality) {
 
 TEST_F(HeartMesh, SameImageSameMesh) {
   const fs::path d = test::temp_dir();
-  const auto r = test::run_tool("heart-mesh", fmt::format("-q {}/phantom.mha -o {}/mesh.vtu --surfaces {}/surfaces.vtp "
-                                                          "--target-cells 20000",
-                                                          m_->dir.string(), d.string(), d.string()));
+  const auto r = test::run_tool(
+      "heart-mesh", fmt::format("-q {}/phantom.mha -o {}/mesh.vtu --surfaces {}/surfaces.vtp "
+                                "--target-cells 20000",
+                                m_->dir.string(), d.string(), d.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"mesh.vtu", "surfaces.vtp", "rings.vtp"})
     EXPECT_EQ(test::read_text(d / f), test::read_text(m_->dir / f)) << f;
@@ -102,11 +107,14 @@ TEST_F(HeartMesh, SameImageSameMesh) {
 
 TEST_F(HeartMesh, ObliqueAnisotropicNiftiImage) {
   const fs::path d = test::temp_dir();
-  auto r = test::run_tool("heart-phantom", fmt::format("-q -o {}/cine.nii.gz --voxel 1.25,1.25,2.5 --rotate 25", d.string()));
+  auto r = test::run_tool(
+      "heart-phantom",
+      fmt::format("-q -o {}/cine.nii.gz --voxel 1.25,1.25,2.5 --rotate 25", d.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = test::run_tool("heart-mesh", fmt::format("-q {0}/cine.nii.gz -o {0}/mesh.vtu --surfaces {0}/s.vtp "
-                                               "--target-cells 20000 --quality {0}/q.csv",
-                                               d.string()));
+  r = test::run_tool("heart-mesh",
+                     fmt::format("-q {0}/cine.nii.gz -o {0}/mesh.vtu --surfaces {0}/s.vtp "
+                                 "--target-cells 20000 --quality {0}/q.csv",
+                                 d.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const io::Table q = io::read_csv(d / "q.csv");
   const auto v = q.numbers("value");
@@ -135,9 +143,10 @@ TEST_F(HeartMesh, ThinWallLeakIsSealedAndReported) {
   }
   const fs::path d = test::temp_dir();
   io::write_image(d / "leaky.mha", img);
-  const auto r = test::run_tool("heart-mesh", fmt::format("{0}/leaky.mha -o {0}/m.vtu --surfaces {0}/s.vtp "
-                                                          "--target-cells 20000 --quality {0}/q.csv",
-                                                          d.string()));
+  const auto r =
+      test::run_tool("heart-mesh", fmt::format("{0}/leaky.mha -o {0}/m.vtu --surfaces {0}/s.vtp "
+                                               "--target-cells 20000 --quality {0}/q.csv",
+                                               d.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("1 leaks sealed"), std::string::npos) << r.err;
   EXPECT_EQ(io::read_polylines(d / "rings.vtp").lines.size(), 4u);
@@ -147,14 +156,16 @@ TEST_F(HeartMesh, LandmarksNameTheValves) {
   // Landmarks at the phantom's mitral and aortic channels, but swapped: the rings follow them.
   const fs::path d = test::temp_dir();
   std::ofstream(d / "landmarks.csv") << "valve,x_mm,y_mm,z_mm\naortic,-9,-3,23\nmitral,14,8,23\n";
-  const auto r = test::run_tool("heart-mesh", fmt::format("-q {}/phantom.mha -o {}/m.vtu --surfaces {}/s.vtp "
-                                                          "--target-cells 20000 --landmarks {}/landmarks.csv",
-                                                          m_->dir.string(), d.string(), d.string(), d.string()));
+  const auto r = test::run_tool("heart-mesh",
+                                fmt::format("-q {}/phantom.mha -o {}/m.vtu --surfaces {}/s.vtp "
+                                            "--target-cells 20000 --landmarks {}/landmarks.csv",
+                                            m_->dir.string(), d.string(), d.string(), d.string()));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rings = io::read_polylines(d / "rings.vtp");
   for (std::size_t l = 0; l < rings.lines.size(); ++l) {
     Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k + 1 < rings.lines[l].size(); ++k) c += rings.points.col(rings.lines[l][k]);
+    for (std::size_t k = 0; k + 1 < rings.lines[l].size(); ++k)
+      c += rings.points.col(rings.lines[l][k]);
     c /= static_cast<double>(rings.lines[l].size() - 1);
     const int valve = static_cast<int>(rings.cell_data.at("valve").values[l]);
     if (valve == 1) {
@@ -180,18 +191,25 @@ TEST_F(HeartMesh, BadInput) {
   for (int k = 0; k < img.size[2]; ++k)
     for (int jj = 0; jj < img.size[1]; ++jj)
       for (int i = 0; i < img.size[0]; ++i)
-        if (img.index_to_point(Eigen::Vector3d(i, jj, k)).z() > 17e-3 && closed.data[img.offset(i, jj, k)] > 1)
+        if (img.index_to_point(Eigen::Vector3d(i, jj, k)).z() > 17e-3 &&
+            closed.data[img.offset(i, jj, k)] > 1)
           closed.data[img.offset(i, jj, k)] = 1;
   io::write_image(d / "closed.mha", closed);
-  expect_refused((d / "closed.mha").string() + " --target-cells 20000", "endocardium has no opening");
+  expect_refused((d / "closed.mha").string() + " --target-cells 20000",
+                 "endocardium has no opening");
   // An RV pool away from the myocardium.
   Image apart = img;
   for (float& v : apart.data) v = v == 3 ? 0 : v;
   apart.data[apart.offset(1, 1, 1)] = 3;
   io::write_image(d / "apart.mha", apart);
-  expect_refused((d / "apart.mha").string(), "RV blood pool (label 3) never touches the myocardium");
-  ASSERT_EQ(test::run_tool("heart-phantom", fmt::format("-q -o {}/coarse.mha --voxel 3", d.string())).exit_code, 0);
+  expect_refused((d / "apart.mha").string(),
+                 "RV blood pool (label 3) never touches the myocardium");
+  ASSERT_EQ(
+      test::run_tool("heart-phantom", fmt::format("-q -o {}/coarse.mha --voxel 3", d.string()))
+          .exit_code,
+      0);
   expect_refused((d / "coarse.mha").string() + " --target-cells 3000000", "cannot be met");
-  expect_refused((m_->dir / "phantom.mha").string() + " --labels myo=1,lv=1", "three different values");
+  expect_refused((m_->dir / "phantom.mha").string() + " --labels myo=1,lv=1",
+                 "three different values");
   expect_refused("/nonexistent.mha", "no such file");
 }

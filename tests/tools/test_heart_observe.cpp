@@ -52,10 +52,12 @@ TEST(HeartObserve, KnownObservationsOfASinusoid) {
 
 TEST(HeartObserve, ResampledFineCurveMatchesFrames) {
   // A closed fine curve (t = 0 .. T) sampled at 20 frames equals the 20-frame curve.
-  const io::Table fine = observe(write_curve(2000, 0, true).string() + " --period 1 --resample-frames 20");
+  const io::Table fine =
+      observe(write_curve(2000, 0, true).string() + " --period 1 --resample-frames 20");
   const io::Table frames = observe(write_curve(20, 0).string());
   for (const char* c : {"LV_V_min_mL", "LV_q_max_mL_s", "LV_q_min_mL_s"})
-    EXPECT_NEAR(fine.numbers(c)[0], frames.numbers(c)[0], 1e-3 * std::abs(frames.numbers(c)[0])) << c;
+    EXPECT_NEAR(fine.numbers(c)[0], frames.numbers(c)[0], 1e-3 * std::abs(frames.numbers(c)[0]))
+        << c;
 }
 
 TEST(HeartObserve, TimeShiftAndRelativeErrorsAgainstAReference) {
@@ -72,7 +74,8 @@ TEST(HeartObserve, BadInput) {
   observe("/nonexistent.csv", 2);
   const fs::path p = test::temp_dir() / "no_t.csv";
   std::ofstream(p) << "time,V_LV_mL\n0,1\n1,2\n2,3\n";
-  const auto r = test::run_tool("heart-observe", p.string() + " -o " + (p.parent_path() / "o.csv").string());
+  const auto r =
+      test::run_tool("heart-observe", p.string() + " -o " + (p.parent_path() / "o.csv").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no column 't_s'"), std::string::npos) << r.err;
 }

@@ -27,7 +27,8 @@ class HeartVolumes : public ::testing::Test {
 
   static std::string frames(const std::string& sub, const std::string& ext) {
     std::string out;
-    for (int k = 0; k < 30; ++k) out += fmt::format(" {}/{}/frame_{:03d}{}", sample().string(), sub, k, ext);
+    for (int k = 0; k < 30; ++k)
+      out += fmt::format(" {}/{}/frame_{:03d}{}", sample().string(), sub, k, ext);
     return out;
   }
 
@@ -71,8 +72,8 @@ TEST_F(HeartVolumes, DisplacementFieldAndPvdSeriesModesAgree) {
   const fs::path a = test::temp_dir() / "fields.csv", b = test::temp_dir() / "series.csv";
   const std::string mesh = " --mesh " + (sample() / "mesh" / "mesh.vtu").string() + " --surfaces " +
                            (sample() / "mesh" / "surfaces.vtp").string();
-  auto r = test::run_tool("heart-volumes",
-                          mesh + " --fields" + frames("fields", ".mha") + " --period 0.93 -o " + a.string());
+  auto r = test::run_tool("heart-volumes", mesh + " --fields" + frames("fields", ".mha") +
+                                               " --period 0.93 -o " + a.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   r = test::run_tool("heart-volumes", mesh + " --series " + (sample() / "series.pvd").string() +
                                           " --period 0.93 -o " + b.string());
@@ -91,13 +92,15 @@ TEST_F(HeartVolumes, NiftiFieldsWithRasVectorsOption) {
                           "--quiet --frames 6 --field-format .nii.gz --beating " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::string fields;
-  for (int k = 0; k < 6; ++k) fields += fmt::format(" {}/fields/frame_{:03d}.nii.gz", dir.string(), k);
+  for (int k = 0; k < 6; ++k)
+    fields += fmt::format(" {}/fields/frame_{:03d}.nii.gz", dir.string(), k);
   const std::string common = " --mesh " + (dir / "mesh" / "mesh.vtu").string() + " --surfaces " +
                              (dir / "mesh" / "surfaces.vtp").string() + " --fields" + fields +
                              " --period 0.93 -o ";
   const fs::path lps = dir / "lps.csv", ras = dir / "ras.csv";
   ASSERT_EQ(test::run_tool("heart-volumes", common + lps.string()).exit_code, 0);
-  ASSERT_EQ(test::run_tool("heart-volumes", common + ras.string() + " --vector-frame ras").exit_code, 0);
+  ASSERT_EQ(
+      test::run_tool("heart-volumes", common + ras.string() + " --vector-frame ras").exit_code, 0);
   const io::Table truth = io::read_csv(dir / "truth.csv");
   const auto v = io::read_csv(lps).numbers("V_LV_mL"), t = truth.numbers("V_LV_mL");
   for (std::size_t k = 0; k < v.size(); ++k) EXPECT_NEAR(v[k] / v[0], t[k] / t[0], 1e-6);
@@ -113,7 +116,8 @@ void expect_refused(const std::string& args, const std::string& message) {
   const fs::path out = test::temp_dir() / "out.csv";
   const auto r = test::run_tool("heart-volumes", args + " -o " + out.string());
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << r.err;
-  EXPECT_NE(r.err.find(message), std::string::npos) << "expected '" << message << "' in:\n" << r.err;
+  EXPECT_NE(r.err.find(message), std::string::npos) << "expected '" << message << "' in:\n"
+                                                    << r.err;
   EXPECT_FALSE(fs::exists(out));
   for (const auto& e : fs::directory_iterator(out.parent_path()))
     EXPECT_EQ(e.path().filename().string().rfind(".tmp-", 0), std::string::npos) << e.path();
@@ -158,8 +162,8 @@ TEST_F(HeartVolumes, FieldWithWrongNumberOfComponents) {
   img.data.resize(img.voxels());
   io::write_image(f, img);
   expect_refused(" --mesh " + (sample() / "mesh" / "mesh.vtu").string() + " --surfaces " +
-                     (sample() / "mesh" / "surfaces.vtp").string() + " --fields " + f.string() + " " +
-                     f.string() + " " + f.string() + " --period 1",
+                     (sample() / "mesh" / "surfaces.vtp").string() + " --fields " + f.string() +
+                     " " + f.string() + " " + f.string() + " --period 1",
                  "scalar.mha: a displacement field needs 3 components per voxel, the image has 1");
 }
 
@@ -168,8 +172,8 @@ TEST_F(HeartVolumes, SurfacesWithoutTags) {
   SurfaceMesh s = io::read_surface(sample() / "mesh" / "surfaces.vtp");
   s.cell_data.clear();
   io::write_surface(f, s);
-  expect_refused(" --mesh " + (sample() / "mesh" / "mesh.vtu").string() + " --surfaces " + f.string() +
-                     " --series " + (sample() / "series.pvd").string(),
+  expect_refused(" --mesh " + (sample() / "mesh" / "mesh.vtu").string() + " --surfaces " +
+                     f.string() + " --series " + (sample() / "series.pvd").string(),
                  "untagged.vtp: no array 'tag'");
 }
 

@@ -38,8 +38,8 @@ void OutputFiles::commit() {
   for (const auto& e : entries_) {
     std::error_code ec;
     fs::rename(e.temp, e.final, ec);
-    if (ec) fail_runtime("cannot rename {} to {}: {}", e.temp.string(), e.final.string(),
-                         ec.message());
+    if (ec)
+      fail_runtime("cannot rename {} to {}: {}", e.temp.string(), e.final.string(), ec.message());
   }
   committed_ = true;
 }

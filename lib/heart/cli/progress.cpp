@@ -45,8 +45,8 @@ void Progress::draw(bool final) {
     fmt::print(stderr, "\r{} [{}{}] {}/{} {:.1f} s{}", label_, std::string(filled, '#'),
                std::string(width - filled, ' '), done_, total_, elapsed, final ? "\n" : "");
   } else if (!final || elapsed > 5.0) {
-    fmt::print(stderr, "{}: {}/{} ({:.0f}%) after {:.1f} s\n", label_, done_, total_,
-               100 * frac, elapsed);
+    fmt::print(stderr, "{}: {}/{} ({:.0f}%) after {:.1f} s\n", label_, done_, total_, 100 * frac,
+               elapsed);
   }
   std::fflush(stderr);
   if (final) enabled_ = false;

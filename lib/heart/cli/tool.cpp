@@ -11,7 +11,9 @@ namespace {
 bool g_progress = true;
 }
 
-bool progress_enabled() { return g_progress; }
+bool progress_enabled() {
+  return g_progress;
+}
 
 Tool::Tool(std::string name, std::string description, std::string example)
     : name_(std::move(name)), app_(std::move(description), name_) {

@@ -10,19 +10,24 @@ namespace heart {
 namespace {
 
 int tag_of(const std::string& s, const std::string& source, int line) {
-  static const std::map<std::string, int> names = {
-      {"1", 1}, {"lv", 1}, {"2", 2}, {"rv", 2}, {"3", 3}, {"epi", 3}, {"4", 4}, {"base", 4}};
+  static const std::map<std::string, int> names = {{"1", 1}, {"lv", 1},  {"2", 2}, {"rv", 2},
+                                                   {"3", 3}, {"epi", 3}, {"4", 4}, {"base", 4}};
   auto it = names.find(s);
   if (it == names.end())
     fail_input("{}:{}: region '{}' is not 1/lv, 2/rv, 3/epi or 4/base", source, line, s);
   return it->second;
 }
 
-std::vector<Eigen::Vector3d> fibres_of(const TetMesh& mesh, bool needed, const std::string& source) {
+std::vector<Eigen::Vector3d> fibres_of(const TetMesh& mesh, bool needed,
+                                       const std::string& source) {
   std::vector<Eigen::Vector3d> f;
   auto it = mesh.cell_data.find("fibre");
   if (it == mesh.cell_data.end()) {
-    if (needed) fail_input("{}: no cell array 'fibre', which an anisotropic medium (r < 1) needs; run heart-fibres first", source);
+    if (needed)
+      fail_input(
+          "{}: no cell array 'fibre', which an anisotropic medium (r < 1) needs; run heart-fibres "
+          "first",
+          source);
     return f;
   }
   const DataArray& a = require_array(mesh.cell_data, "fibre", 3, mesh.tets.size(), source);
@@ -43,7 +48,8 @@ Onsets read_onsets(const std::filesystem::path& path) {
   if (t.has("region")) {
     const auto& r = t.text("region");
     for (std::size_t i = 0; i < r.size(); ++i)
-      o.regions.emplace_back(tag_of(r[i], path.string(), static_cast<int>(i) + 2), times[i] * units::ms);
+      o.regions.emplace_back(tag_of(r[i], path.string(), static_cast<int>(i) + 2),
+                             times[i] * units::ms);
   } else if (t.has("x_mm")) {
     const auto x = t.numbers("x_mm"), y = t.numbers("y_mm"), z = t.numbers("z_mm");
     for (std::size_t i = 0; i < x.size(); ++i)
@@ -65,7 +71,8 @@ Activation activate(const TetMesh& mesh, const SurfaceMesh* surfaces, const Onse
   }
   if (!onsets.regions.empty()) {
     if (!surfaces) fail_input("region onsets need --surfaces");
-    const auto& tag = require_array(surfaces->cell_data, "tag", 1, surfaces->triangles.size(), "surfaces");
+    const auto& tag =
+        require_array(surfaces->cell_data, "tag", 1, surfaces->triangles.size(), "surfaces");
     const auto& ids = require_array(surfaces->point_data, "mesh_point_id", 1,
                                     static_cast<std::size_t>(surfaces->points.cols()), "surfaces");
     for (const auto& [region, t] : onsets.regions) {
@@ -74,10 +81,12 @@ Activation activate(const TetMesh& mesh, const SurfaceMesh* surfaces, const Onse
         if (tag.values[f] == region)
           for (int v : surfaces->triangles[f]) {
             const int id = static_cast<int>(ids.values[v]);
-            if (id < 0 || id >= mesh.points.cols()) fail_input("surfaces: mesh_point_id {} is not a mesh point", id);
+            if (id < 0 || id >= mesh.points.cols())
+              fail_input("surfaces: mesh_point_id {} is not a mesh point", id);
             prescribed.emplace_back(id, t);
           }
-      if (prescribed.size() == before) fail_input("surfaces: no triangles with tag {} for the onset region", region);
+      if (prescribed.size() == before)
+        fail_input("surfaces: no triangles with tag {} for the onset region", region);
     }
   }
   Activation a;
@@ -96,13 +105,17 @@ io::Table activation_summary(const Activation& a, const SurfaceMesh* surfaces) {
   for (double t : a.depolarisation) mean += t;
   mean /= static_cast<double>(a.depolarisation.size());
   std::vector<std::pair<std::string, double>> rows = {
-      {"first_activation_ms", *lo / ms}, {"last_activation_ms", *hi / ms},
-      {"total_activation_ms", (*hi - *lo) / ms}, {"mean_activation_ms", mean / ms},
-      {"APD_ms", a.apd / ms}, {"restitution_beats", double(a.restitution_beats)}};
+      {"first_activation_ms", *lo / ms},
+      {"last_activation_ms", *hi / ms},
+      {"total_activation_ms", (*hi - *lo) / ms},
+      {"mean_activation_ms", mean / ms},
+      {"APD_ms", a.apd / ms},
+      {"restitution_beats", double(a.restitution_beats)}};
   if (surfaces && surfaces->cell_data.count("tag") && surfaces->point_data.count("mesh_point_id")) {
     const auto& tag = surfaces->cell_data.at("tag").values;
     const auto& ids = surfaces->point_data.at("mesh_point_id").values;
-    for (const auto& [value, name] : {std::pair{1, "LV_endo"}, std::pair{2, "RV_endo"}, std::pair{3, "epi"}}) {
+    for (const auto& [value, name] :
+         {std::pair{1, "LV_endo"}, std::pair{2, "RV_endo"}, std::pair{3, "epi"}}) {
       std::vector<int> nodes;
       for (std::size_t f = 0; f < surfaces->triangles.size(); ++f)
         if (tag[f] == value)

@@ -13,7 +13,7 @@ namespace heart {
 
 struct Onsets {
   std::vector<std::pair<Eigen::Vector3d, double>> points;  // m, s
-  std::vector<std::pair<int, double>> regions;              // surface tag, s
+  std::vector<std::pair<int, double>> regions;             // surface tag, s
 };
 
 // x_mm,y_mm,z_mm,t_ms (points) or region,t_ms (a tag of surfaces.vtp: 1/lv, 2/rv, 3/epi,

@@ -63,7 +63,8 @@ EikonalSolver::EikonalSolver(const TetMesh& mesh, const std::vector<Eigen::Vecto
                              const EikonalMedium& m)
     : mesh_(mesh), onset_radius_(m.onset_radius) {
   if (!(m.onset_radius >= 0)) fail_input("the onset radius must not be negative");
-  if (!(m.velocity > 0)) fail_input("the conduction velocity must be positive, not {} mm/s", m.velocity / units::mm);
+  if (!(m.velocity > 0))
+    fail_input("the conduction velocity must be positive, not {} mm/s", m.velocity / units::mm);
   if (!(m.anisotropy > 0 && m.anisotropy <= 1))
     fail_input("the anisotropy ratio r must be in (0, 1], not {}", m.anisotropy);
   const std::size_t nc = mesh.tets.size();
@@ -112,7 +113,8 @@ double EikonalSolver::local_update(int v, const std::vector<double>& T) const {
     for (int a : mesh_.tets[c])
       if (a != v) o[n++] = a;
     const double t[3] = {T[o[0]], T[o[1]], T[o[2]]};
-    const Eigen::Vector3d p[3] = {mesh_.points.col(o[0]), mesh_.points.col(o[1]), mesh_.points.col(o[2])};
+    const Eigen::Vector3d p[3] = {mesh_.points.col(o[0]), mesh_.points.col(o[1]),
+                                  mesh_.points.col(o[2])};
     // The function minimised is convex on the face: an interior minimum is the face's minimum,
     // and its edges and vertices need no look.
     if (std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2])) {
@@ -175,7 +177,8 @@ std::vector<std::pair<int, double>> EikonalSolver::point_onset(const Eigen::Vect
   return out;
 }
 
-std::vector<double> EikonalSolver::solve(const std::vector<std::pair<int, double>>& prescribed) const {
+std::vector<double> EikonalSolver::solve(
+    const std::vector<std::pair<int, double>>& prescribed) const {
   updates_ = 0;
   const std::size_t nn = static_cast<std::size_t>(mesh_.points.cols());
   // Prescribed times are upper bounds: a front that arrives earlier (from another onset)
@@ -233,7 +236,8 @@ double restitution_apd(double apd_max, double tau, double period, int* beats) {
   double apd = apd_max;
   for (int n = 1; n <= 1000; ++n) {
     const double di = period - apd;
-    if (!(di > 0)) fail_input("APD {} ms does not fit in the period {} ms", apd / units::ms, period / units::ms);
+    if (!(di > 0))
+      fail_input("APD {} ms does not fit in the period {} ms", apd / units::ms, period / units::ms);
     const double next = apd_max * (1 - std::exp(-di / tau));
     if (std::abs(next - apd) < 1e-9) {
       if (beats) *beats = n;

@@ -10,7 +10,8 @@ namespace heart {
 namespace {
 
 // Gradients of the four P1 shape functions of a tet (rows), and its volume.
-Eigen::Matrix<double, 4, 3> shape_gradients(const TetMesh& m, const Tetrahedron& t, double& volume) {
+Eigen::Matrix<double, 4, 3> shape_gradients(const TetMesh& m, const Tetrahedron& t,
+                                            double& volume) {
   Eigen::Matrix3d J;
   for (int k = 0; k < 3; ++k) J.col(k) = m.points.col(t[k + 1]) - m.points.col(t[0]);
   volume = std::abs(J.determinant()) / 6;
@@ -37,8 +38,10 @@ std::vector<double> solve_laplace(const TetMesh& m, const std::vector<std::pair<
     for (int a = 0; a < 4; ++a) {
       if (is_fixed[t[a]]) continue;
       for (int b = 0; b < 4; ++b) {
-        if (is_fixed[t[b]]) rhs[t[a]] -= Ke(a, b) * fixed[t[b]];
-        else trip.emplace_back(t[a], t[b], Ke(a, b));
+        if (is_fixed[t[b]])
+          rhs[t[a]] -= Ke(a, b) * fixed[t[b]];
+        else
+          trip.emplace_back(t[a], t[b], Ke(a, b));
       }
     }
   }

@@ -14,7 +14,8 @@ FibreField rule_based_fibres(const TetMesh& mesh, const SurfaceMesh& s, const Fi
                              const std::string& source) {
   const auto& tag = require_array(s.cell_data, "tag", 1, s.triangles.size(), source).values;
   const auto& ids = require_array(s.point_data, "mesh_point_id", 1,
-                                  static_cast<std::size_t>(s.points.cols()), source).values;
+                                  static_cast<std::size_t>(s.points.cols()), source)
+                        .values;
   std::vector<int> nodes_of[5];
   for (std::size_t f = 0; f < s.triangles.size(); ++f) {
     const int t = static_cast<int>(tag[f]);
@@ -25,10 +26,13 @@ FibreField rule_based_fibres(const TetMesh& mesh, const SurfaceMesh& s, const Fi
     std::sort(n.begin(), n.end());
     n.erase(std::unique(n.begin(), n.end()), n.end());
     for (int v : n)
-      if (v < 0 || v >= mesh.points.cols()) fail_input("{}: mesh_point_id {} is not a mesh point", source, v);
+      if (v < 0 || v >= mesh.points.cols())
+        fail_input("{}: mesh_point_id {} is not a mesh point", source, v);
   }
-  if (nodes_of[1].empty()) fail_input("{}: no LV endocardium (tag 1): heart-fibres needs tags 1 and 3", source);
-  if (nodes_of[3].empty()) fail_input("{}: no epicardium (tag 3): heart-fibres needs tags 1 and 3", source);
+  if (nodes_of[1].empty())
+    fail_input("{}: no LV endocardium (tag 1): heart-fibres needs tags 1 and 3", source);
+  if (nodes_of[3].empty())
+    fail_input("{}: no epicardium (tag 3): heart-fibres needs tags 1 and 3", source);
   const bool has_rv = !nodes_of[2].empty();
 
   auto potential = [&](int one) {
@@ -48,12 +52,14 @@ FibreField rule_based_fibres(const TetMesh& mesh, const SurfaceMesh& s, const Fi
   int n_ring = 0;
   if (auto it = s.point_data.find("valve"); it != s.point_data.end()) {
     const auto& valve = it->second.values;
-    const bool lv_rings = std::any_of(valve.begin(), valve.end(), [](double v) { return v == 1 || v == 2; });
+    const bool lv_rings =
+        std::any_of(valve.begin(), valve.end(), [](double v) { return v == 1 || v == 2; });
     for (Eigen::Index i = 0; i < s.points.cols(); ++i)
       if (lv_rings ? (valve[i] == 1 || valve[i] == 2) : valve[i] > 0)
         base += mesh.points.col(static_cast<int>(ids[i])), ++n_ring;
   }
-  if (!n_ring) fail_input("{}: no point array 'valve' marking the rings (heart-mesh writes it)", source);
+  if (!n_ring)
+    fail_input("{}: no point array 'valve' marking the rings (heart-mesh writes it)", source);
   base /= n_ring;
   // The LV apex: among epicardial nodes nearer the LV endocardium than the RV's.
   auto points_of = [&](const std::vector<int>& nodes) {
@@ -76,7 +82,8 @@ FibreField rule_based_fibres(const TetMesh& mesh, const SurfaceMesh& s, const Fi
   out.long_axis = u;
 
   std::vector<double> e_node_lv(phi_lv.size()), e_node_rv(phi_rv.size());
-  for (std::size_t v = 0; v < phi_lv.size(); ++v) e_node_lv[v] = 1 - phi_lv[v], e_node_rv[v] = 1 - phi_rv[v];
+  for (std::size_t v = 0; v < phi_lv.size(); ++v)
+    e_node_lv[v] = 1 - phi_lv[v], e_node_rv[v] = 1 - phi_rv[v];
   const auto grad_lv = cell_gradients(mesh, e_node_lv), grad_rv = cell_gradients(mesh, e_node_rv);
   const double deg = M_PI / 180;
   for (std::size_t c = 0; c < mesh.tets.size(); ++c) {

@@ -10,8 +10,8 @@ namespace heart {
 DisplacementField::DisplacementField(Image image, VectorFrame frame, std::string source)
     : image_(std::move(image)), source_(std::move(source)) {
   if (image_.components != 3)
-    fail_input("{}: a displacement field needs 3 components per voxel, the image has {}",
-               source_, image_.components);
+    fail_input("{}: a displacement field needs 3 components per voxel, the image has {}", source_,
+               image_.components);
   const float flip = frame == VectorFrame::RAS ? -1.0f : 1.0f;  // RAS -> LPS negates x and y
   for (std::size_t v = 0; v < image_.voxels(); ++v) {
     float* u = &image_.data[3 * v];
@@ -55,9 +55,10 @@ Points warp_points(const DisplacementField& field, const Points& points) {
     const auto u = field.at(points.col(i));
     if (!u) {
       const Eigen::Vector3d p = points.col(i) / units::mm;
-      fail_input("{}: point {} at ({:.3f}, {:.3f}, {:.3f}) mm lies outside the field's grid; "
-                 "the field must cover the end-diastolic mesh",
-                 field.source(), i, p[0], p[1], p[2]);
+      fail_input(
+          "{}: point {} at ({:.3f}, {:.3f}, {:.3f}) mm lies outside the field's grid; "
+          "the field must cover the end-diastolic mesh",
+          field.source(), i, p[0], p[1], p[2]);
     }
     out.col(i) = points.col(i) + *u;
   }

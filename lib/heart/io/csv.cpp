@@ -92,7 +92,9 @@ Table quantity_table(const std::vector<std::pair<std::string, double>>& rows, in
   return t;
 }
 
-std::string format_number(double v, int digits) { return fmt::format("{:.{}g}", v, digits); }
+std::string format_number(double v, int digits) {
+  return fmt::format("{:.{}g}", v, digits);
+}
 
 Table read_csv(const std::filesystem::path& path) {
   std::ifstream in = open_input(path);

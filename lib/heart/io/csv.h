@@ -38,7 +38,7 @@ class Table {
   std::string source_;
   std::vector<std::string> names_;
   std::vector<std::vector<std::string>> cells_;  // column-major
-  std::vector<int> line_numbers_;                 // file line of each row, for messages
+  std::vector<int> line_numbers_;                // file line of each row, for messages
 };
 
 // A two-column report, quantity,value (units in the quantity names), one row per pair.

@@ -40,8 +40,7 @@ std::string extension(const fs::path& path) {
   std::transform(name.begin(), name.end(), name.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
   for (const char* compound : {".nii.gz", ".vtk.gz"})
-    if (name.size() > std::char_traits<char>::length(compound) &&
-        name.ends_with(compound))
+    if (name.size() > std::char_traits<char>::length(compound) && name.ends_with(compound))
       return compound;
   const auto dot = name.rfind('.');
   return dot == std::string::npos ? std::string() : name.substr(dot);

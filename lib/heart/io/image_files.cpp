@@ -20,13 +20,17 @@ namespace {
 int bytes_of(PixelType t) {
   switch (t) {
     case PixelType::UInt8:
-    case PixelType::Int8: return 1;
+    case PixelType::Int8:
+      return 1;
     case PixelType::UInt16:
-    case PixelType::Int16: return 2;
+    case PixelType::Int16:
+      return 2;
     case PixelType::UInt32:
     case PixelType::Int32:
-    case PixelType::Float32: return 4;
-    case PixelType::Float64: return 8;
+    case PixelType::Float32:
+      return 4;
+    case PixelType::Float64:
+      return 8;
   }
   return 4;
 }
@@ -43,14 +47,30 @@ void decode_as(const unsigned char* raw, std::size_t n, std::vector<float>& out)
 std::vector<float> decode(const unsigned char* raw, std::size_t n, PixelType t) {
   std::vector<float> out(n);
   switch (t) {
-    case PixelType::UInt8: decode_as<uint8_t>(raw, n, out); break;
-    case PixelType::Int8: decode_as<int8_t>(raw, n, out); break;
-    case PixelType::UInt16: decode_as<uint16_t>(raw, n, out); break;
-    case PixelType::Int16: decode_as<int16_t>(raw, n, out); break;
-    case PixelType::UInt32: decode_as<uint32_t>(raw, n, out); break;
-    case PixelType::Int32: decode_as<int32_t>(raw, n, out); break;
-    case PixelType::Float32: decode_as<float>(raw, n, out); break;
-    case PixelType::Float64: decode_as<double>(raw, n, out); break;
+    case PixelType::UInt8:
+      decode_as<uint8_t>(raw, n, out);
+      break;
+    case PixelType::Int8:
+      decode_as<int8_t>(raw, n, out);
+      break;
+    case PixelType::UInt16:
+      decode_as<uint16_t>(raw, n, out);
+      break;
+    case PixelType::Int16:
+      decode_as<int16_t>(raw, n, out);
+      break;
+    case PixelType::UInt32:
+      decode_as<uint32_t>(raw, n, out);
+      break;
+    case PixelType::Int32:
+      decode_as<int32_t>(raw, n, out);
+      break;
+    case PixelType::Float32:
+      decode_as<float>(raw, n, out);
+      break;
+    case PixelType::Float64:
+      decode_as<double>(raw, n, out);
+      break;
   }
   return out;
 }
@@ -66,24 +86,41 @@ void encode_as(const std::vector<float>& in, unsigned char* raw) {
 std::vector<unsigned char> encode(const std::vector<float>& in, PixelType t) {
   std::vector<unsigned char> raw(in.size() * bytes_of(t));
   switch (t) {
-    case PixelType::UInt8: encode_as<uint8_t>(in, raw.data()); break;
-    case PixelType::Int8: encode_as<int8_t>(in, raw.data()); break;
-    case PixelType::UInt16: encode_as<uint16_t>(in, raw.data()); break;
-    case PixelType::Int16: encode_as<int16_t>(in, raw.data()); break;
-    case PixelType::UInt32: encode_as<uint32_t>(in, raw.data()); break;
-    case PixelType::Int32: encode_as<int32_t>(in, raw.data()); break;
-    case PixelType::Float32: encode_as<float>(in, raw.data()); break;
-    case PixelType::Float64: encode_as<double>(in, raw.data()); break;
+    case PixelType::UInt8:
+      encode_as<uint8_t>(in, raw.data());
+      break;
+    case PixelType::Int8:
+      encode_as<int8_t>(in, raw.data());
+      break;
+    case PixelType::UInt16:
+      encode_as<uint16_t>(in, raw.data());
+      break;
+    case PixelType::Int16:
+      encode_as<int16_t>(in, raw.data());
+      break;
+    case PixelType::UInt32:
+      encode_as<uint32_t>(in, raw.data());
+      break;
+    case PixelType::Int32:
+      encode_as<int32_t>(in, raw.data());
+      break;
+    case PixelType::Float32:
+      encode_as<float>(in, raw.data());
+      break;
+    case PixelType::Float64:
+      encode_as<double>(in, raw.data());
+      break;
   }
   return raw;
 }
 
 void check_geometry(const Image& img, const fs::path& path) {
   for (int a = 0; a < 3; ++a) {
-    if (img.size[a] <= 0) fail_input("{}: image size along axis {} is {}", path.string(), a,
-                                     img.size[a]);
-    if (!(img.spacing[a] > 0)) fail_input("{}: voxel spacing along axis {} is {}, expected > 0",
-                                          path.string(), a, img.spacing[a] / units::mm);
+    if (img.size[a] <= 0)
+      fail_input("{}: image size along axis {} is {}", path.string(), a, img.size[a]);
+    if (!(img.spacing[a] > 0))
+      fail_input("{}: voxel spacing along axis {} is {}, expected > 0", path.string(), a,
+                 img.spacing[a] / units::mm);
   }
   if (std::abs(img.direction.determinant()) < 1e-6)
     fail_input("{}: the direction matrix is singular", path.string());
@@ -113,7 +150,9 @@ std::vector<double> numbers_of(const std::string& value, std::size_t expected,
   return out;
 }
 
-bool truth_of(const std::string& v) { return v == "True" || v == "true" || v == "1"; }
+bool truth_of(const std::string& v) {
+  return v == "True" || v == "true" || v == "1";
+}
 
 Image read_metaimage(const fs::path& path) {
   std::ifstream in = open_input(path, true);
@@ -150,16 +189,15 @@ Image read_metaimage(const fs::path& path) {
   if (header.count("ObjectType") && header["ObjectType"] != "Image")
     fail_input("{}: ObjectType = {}, expected Image", path.string(), header["ObjectType"]);
   const int ndims = static_cast<int>(numbers_of(get("NDims"), 1, "NDims", path)[0]);
-  if (ndims != 2 && ndims != 3)
-    fail_input("{}: NDims = {}, expected 2 or 3", path.string(), ndims);
+  if (ndims != 2 && ndims != 3) fail_input("{}: NDims = {}, expected 2 or 3", path.string(), ndims);
 
   Image img;
   const auto dims = numbers_of(get("DimSize"), ndims, "DimSize", path);
-  const auto spacing = numbers_of(get_any({"ElementSpacing", "ElementSize"}, ""), ndims,
-                                  "ElementSpacing", path);
-  const auto offset = numbers_of(get_any({"Offset", "Origin", "Position"},
-                                         ndims == 3 ? "0 0 0" : "0 0"),
-                                 ndims, "Offset", path);
+  const auto spacing =
+      numbers_of(get_any({"ElementSpacing", "ElementSize"}, ""), ndims, "ElementSpacing", path);
+  const auto offset =
+      numbers_of(get_any({"Offset", "Origin", "Position"}, ndims == 3 ? "0 0 0" : "0 0"), ndims,
+                 "Offset", path);
   const std::string identity = ndims == 3 ? "1 0 0 0 1 0 0 0 1" : "1 0 0 1";
   const auto tm = numbers_of(get_any({"TransformMatrix", "Rotation", "Orientation"}, identity),
                              ndims * ndims, "TransformMatrix", path);
@@ -172,8 +210,7 @@ Image read_metaimage(const fs::path& path) {
   }
   if (ndims == 2) img.size[2] = 1;
   img.components = static_cast<int>(
-      numbers_of(get_any({"ElementNumberOfChannels"}, "1"), 1, "ElementNumberOfChannels",
-                 path)[0]);
+      numbers_of(get_any({"ElementNumberOfChannels"}, "1"), 1, "ElementNumberOfChannels", path)[0]);
   if (img.components < 1) fail_input("{}: ElementNumberOfChannels < 1", path.string());
   const std::string type = get("ElementType");
   auto t = kMetTypes.find(type);
@@ -260,9 +297,9 @@ void write_metaimage(const fs::path& path, const Image& img) {
 // ---------------------------------------------------------------- NIfTI (through nifticlib)
 
 const std::map<int, PixelType> kNiftiTypes = {
-    {DT_UINT8, PixelType::UInt8},   {DT_INT8, PixelType::Int8},
-    {DT_UINT16, PixelType::UInt16}, {DT_INT16, PixelType::Int16},
-    {DT_UINT32, PixelType::UInt32}, {DT_INT32, PixelType::Int32},
+    {DT_UINT8, PixelType::UInt8},     {DT_INT8, PixelType::Int8},
+    {DT_UINT16, PixelType::UInt16},   {DT_INT16, PixelType::Int16},
+    {DT_UINT32, PixelType::UInt32},   {DT_INT32, PixelType::Int32},
     {DT_FLOAT32, PixelType::Float32}, {DT_FLOAT64, PixelType::Float64},
 };
 
@@ -288,9 +325,14 @@ Image read_nifti(const fs::path& path) {
 
   double scale = units::mm;
   switch (nim->xyz_units) {
-    case NIFTI_UNITS_METER: scale = units::m; break;
-    case NIFTI_UNITS_MICRON: scale = 1e-6; break;
-    default: break;  // mm, or unknown (taken as mm)
+    case NIFTI_UNITS_METER:
+      scale = units::m;
+      break;
+    case NIFTI_UNITS_MICRON:
+      scale = 1e-6;
+      break;
+    default:
+      break;  // mm, or unknown (taken as mm)
   }
   Eigen::Matrix4d M = Eigen::Matrix4d::Identity();
   const nifti_dmat44* xform = nim->sform_code > 0   ? &nim->sto_xyz
@@ -335,8 +377,8 @@ void write_nifti(const fs::path& path, const Image& img) {
   int datatype = DT_FLOAT32;
   for (const auto& [code, t] : kNiftiTypes)
     if (t == img.pixel) datatype = code;
-  const int64_t dims[8] = {img.components > 1 ? 5 : 3, img.size[0], img.size[1], img.size[2],
-                           1, img.components, 1, 1};
+  const int64_t dims[8] = {
+      img.components > 1 ? 5 : 3, img.size[0], img.size[1], img.size[2], 1, img.components, 1, 1};
   nifti_set_debug_level(0);
   std::unique_ptr<nifti_image, NiftiDeleter> nim(nifti_make_new_nim(dims, datatype, 1));
   if (!nim) fail_runtime("{}: cannot create a NIfTI image", path.string());
@@ -352,9 +394,9 @@ void write_nifti(const fs::path& path, const Image& img) {
   double dx, dy, dz;
   nifti_dmat44_to_quatern(R, &nim->quatern_b, &nim->quatern_c, &nim->quatern_d, &nim->qoffset_x,
                           &nim->qoffset_y, &nim->qoffset_z, &dx, &dy, &dz, &nim->qfac);
-  nim->qto_xyz = nifti_quatern_to_dmat44(nim->quatern_b, nim->quatern_c, nim->quatern_d,
-                                         nim->qoffset_x, nim->qoffset_y, nim->qoffset_z, dx, dy,
-                                         dz, nim->qfac);
+  nim->qto_xyz =
+      nifti_quatern_to_dmat44(nim->quatern_b, nim->quatern_c, nim->quatern_d, nim->qoffset_x,
+                              nim->qoffset_y, nim->qoffset_z, dx, dy, dz, nim->qfac);
   nim->dx = nim->pixdim[1] = dx;
   nim->dy = nim->pixdim[2] = dy;
   nim->dz = nim->pixdim[3] = dz;
@@ -386,8 +428,8 @@ Image read_image(const fs::path& path) {
   else if (ext == ".nii" || ext == ".nii.gz")
     img = read_nifti(path);
   else
-    fail_input("{}: unknown image format '{}', expected .mha, .mhd, .nii or .nii.gz",
-               path.string(), ext);
+    fail_input("{}: unknown image format '{}', expected .mha, .mhd, .nii or .nii.gz", path.string(),
+               ext);
   return img;
 }
 
@@ -401,8 +443,7 @@ void write_image(const fs::path& path, const Image& img) {
   else if (ext == ".nii" || ext == ".nii.gz")
     write_nifti(path, img);
   else
-    fail_runtime("{}: cannot write images as '{}', use .mha, .nii or .nii.gz", path.string(),
-                 ext);
+    fail_runtime("{}: cannot write images as '{}', use .mha, .nii or .nii.gz", path.string(), ext);
 }
 
 }  // namespace heart::io

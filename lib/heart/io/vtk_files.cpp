@@ -237,8 +237,7 @@ void finish_write(Writer* writer, const fs::path& path) {
 }  // namespace
 
 TetMesh read_tet_mesh(const fs::path& path) {
-  if (extension(path) != ".vtu")
-    fail_input("{}: expected a .vtu volume mesh", path.string());
+  if (extension(path) != ".vtu") fail_input("{}: expected a .vtu volume mesh", path.string());
   auto reader = read_xml<vtkXMLUnstructuredGridReader>(path);
   vtkUnstructuredGrid* ug = reader->GetOutput();
   TetMesh out;
@@ -247,8 +246,8 @@ TetMesh read_tet_mesh(const fs::path& path) {
   vtkNew<vtkIdList> ids;
   for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c) {
     if (ug->GetCellType(c) != VTK_TETRA)
-      fail_input("{}: cell {} is of VTK type {}, expected linear tetrahedra (10)", path.string(),
-                 c, ug->GetCellType(c));
+      fail_input("{}: cell {} is of VTK type {}, expected linear tetrahedra (10)", path.string(), c,
+                 ug->GetCellType(c));
     ug->GetCellPoints(c, ids);
     out.tets.push_back({static_cast<int>(ids->GetId(0)), static_cast<int>(ids->GetId(1)),
                         static_cast<int>(ids->GetId(2)), static_cast<int>(ids->GetId(3))});
@@ -301,8 +300,7 @@ SurfaceMesh read_surface(const fs::path& path) {
       fail_input("{}: legacy VTK dataset of type {}, expected POLYDATA or UNSTRUCTURED_GRID",
                  path.string(), data->GetClassName());
   } else {
-    fail_input("{}: unknown surface format '{}', expected .vtp, .vtk or .vtu", path.string(),
-               ext);
+    fail_input("{}: unknown surface format '{}', expected .vtp, .vtk or .vtu", path.string(), ext);
   }
   if (out.triangles.empty()) fail_input("{}: the surface has no triangles", path.string());
   check_indices(out.triangles, out.points.cols(), path);
@@ -357,7 +355,8 @@ PolylineSet read_polylines(const fs::path& path) {
   lines->InitTraversal();
   while (lines->GetNextCell(ids)) {
     std::vector<int> l;
-    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k) l.push_back(static_cast<int>(ids->GetId(k)));
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+      l.push_back(static_cast<int>(ids->GetId(k)));
     out.lines.push_back(std::move(l));
   }
   if (out.lines.empty()) fail_input("{}: no polylines", path.string());

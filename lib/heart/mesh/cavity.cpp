@@ -7,7 +7,9 @@ namespace {
 
 // A vertex of the closed surface: a node, or (negative) the barycentre of ring -(v + 1).
 using ClosedTriangle = std::array<int, 3>;
-inline int barycentre_of(int ring) { return -(ring + 1); }
+inline int barycentre_of(int ring) {
+  return -(ring + 1);
+}
 
 template <class F>
 void for_each_closed_triangle(const Cavity& c, F&& f) {
@@ -42,19 +44,23 @@ double cavity_volume(const Cavity& cavity, const Points& x) {
   const auto C = barycentres(cavity, x);
   // Relative to a point near the surface: the sum is translation invariant for a closed
   // surface, and this keeps round-off small far from the origin.
-  const Eigen::Vector3d o = cavity.triangles.empty() ? Eigen::Vector3d::Zero()
-                                                     : Eigen::Vector3d(x.col(cavity.triangles[0][0]));
-  auto pos = [&](int v) -> Eigen::Vector3d { return (v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1]) - o; };
+  const Eigen::Vector3d o = cavity.triangles.empty()
+                                ? Eigen::Vector3d::Zero()
+                                : Eigen::Vector3d(x.col(cavity.triangles[0][0]));
+  auto pos = [&](int v) -> Eigen::Vector3d {
+    return (v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1]) - o;
+  };
   double six_v = 0;
-  for_each_closed_triangle(cavity, [&](const ClosedTriangle& t) {
-    six_v += pos(t[0]).dot(pos(t[1]).cross(pos(t[2])));
-  });
+  for_each_closed_triangle(
+      cavity, [&](const ClosedTriangle& t) { six_v += pos(t[0]).dot(pos(t[1]).cross(pos(t[2]))); });
   return six_v / 6.0;
 }
 
 Eigen::VectorXd cavity_volume_gradient(const Cavity& cavity, const Points& x) {
   const auto C = barycentres(cavity, x);
-  auto pos = [&](int v) -> Eigen::Vector3d { return v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1]; };
+  auto pos = [&](int v) -> Eigen::Vector3d {
+    return v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1];
+  };
   Eigen::VectorXd g = Eigen::VectorXd::Zero(3 * x.cols());
   std::vector<Eigen::Vector3d> g_bary(C.size(), Eigen::Vector3d::Zero());
   auto add = [&](int v, const Eigen::Vector3d& d) {
@@ -78,7 +84,9 @@ Eigen::VectorXd cavity_volume_gradient(const Cavity& cavity, const Points& x) {
 
 Eigen::SparseMatrix<double> cavity_volume_hessian(const Cavity& cavity, const Points& x) {
   const auto C = barycentres(cavity, x);
-  auto pos = [&](int v) -> Eigen::Vector3d { return v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1]; };
+  auto pos = [&](int v) -> Eigen::Vector3d {
+    return v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1];
+  };
   std::vector<Eigen::Triplet<double>> trip;
   // Adds block H (rows: vertex p, columns: vertex q), spreading barycentres over their rings.
   auto add_block = [&](int p, int q, const Eigen::Matrix3d& H) {

@@ -51,10 +51,11 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
     const double h_min = 0.5 * image.spacing.minCoeff();
     for (int run = 1;; ++run) {
       if (h < h_min)
-        fail_input("--target-cells {} cannot be met: it needs cells of {:.2f} mm, smaller than "
-                   "half a voxel ({:.2f} mm); resample the image finer (--resample) or ask for "
-                   "fewer cells",
-                   *o.target_cells, h / units::mm, h_min / units::mm);
+        fail_input(
+            "--target-cells {} cannot be met: it needs cells of {:.2f} mm, smaller than "
+            "half a voxel ({:.2f} mm); resample the image finer (--resample) or ask for "
+            "fewer cells",
+            *o.target_cells, h / units::mm, h_min / units::mm);
       out.criteria = with_size(o.criteria, h);
       out.labelled = mesh_labelled_image(image, o.labels.myocardium, out.criteria);
       out.meshing_runs = run;
@@ -64,9 +65,10 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
       if (std::abs(n / target - 1) < 0.10) break;
       if (run == 4) {
         if (std::abs(n / target - 1) < 0.25) break;
-        fail_input("--target-cells {}: the closest mesh has {} tetrahedra; the target cannot "
-                   "be met within 25% for this image (its voxels or thin walls limit the sizes)",
-                   *o.target_cells, n);
+        fail_input(
+            "--target-cells {}: the closest mesh has {} tetrahedra; the target cannot "
+            "be met within 25% for this image (its voxels or thin walls limit the sizes)",
+            *o.target_cells, n);
       }
       h *= std::cbrt(n / target);
     }
@@ -79,7 +81,8 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
   const Points& x = out.labelled.mesh.points;
   out.mesh_lv = cavity_of(x, out.surfaces.by_tag[1]);
   out.mesh_rv = cavity_of(x, out.surfaces.by_tag[2]);
-  const auto th = wall_thickness(x, out.surfaces.by_tag[3], {out.surfaces.by_tag[1], out.surfaces.by_tag[2]});
+  const auto th =
+      wall_thickness(x, out.surfaces.by_tag[3], {out.surfaces.by_tag[1], out.surfaces.by_tag[2]});
   out.lv_wall = th[0];
   out.rv_wall = th[1];
   return out;
@@ -123,24 +126,28 @@ void log_quality(const HeartMesh& m) {
   using units::mL;
   using units::mm;
   const auto& q = m.quality;
-  spdlog::info("{} tetrahedra, {} points; dihedral angles {:.1f} (min) {:.1f} (mean) {:.1f} "
-               "(max) deg; max radius-edge {:.2f}; {} slivers (< 10 deg); {} inverted",
-               q.tets, q.points, q.min_dihedral_deg, q.mean_dihedral_deg, q.max_dihedral_deg,
-               q.max_radius_edge, q.slivers, q.inverted);
+  spdlog::info(
+      "{} tetrahedra, {} points; dihedral angles {:.1f} (min) {:.1f} (mean) {:.1f} "
+      "(max) deg; max radius-edge {:.2f}; {} slivers (< 10 deg); {} inverted",
+      q.tets, q.points, q.min_dihedral_deg, q.mean_dihedral_deg, q.max_dihedral_deg,
+      q.max_radius_edge, q.slivers, q.inverted);
   for (const auto& r : m.surfaces.rings)
     spdlog::info("ring {}: {} nodes, {:.1f} mm^2", valve_name(r.valve), r.nodes.size(),
                  r.area / (mm * mm));
-  spdlog::info("cavities (mesh surfaces closed at the rings / label voxels, valve channels "
-               "included): LV {:.1f} / {:.1f} mL, RV {:.1f} / {:.1f} mL",
-               m.mesh_lv / mL, m.label_lv / mL, m.mesh_rv / mL, m.label_rv / mL);
-  spdlog::info("wall thickness: LV {:.1f}-{:.1f} mm (mean {:.1f}), RV {:.1f}-{:.1f} mm (mean {:.1f})",
-               m.lv_wall.min / mm, m.lv_wall.max / mm, m.lv_wall.mean / mm, m.rv_wall.min / mm,
-               m.rv_wall.max / mm, m.rv_wall.mean / mm);
+  spdlog::info(
+      "cavities (mesh surfaces closed at the rings / label voxels, valve channels "
+      "included): LV {:.1f} / {:.1f} mL, RV {:.1f} / {:.1f} mL",
+      m.mesh_lv / mL, m.label_lv / mL, m.mesh_rv / mL, m.label_rv / mL);
+  spdlog::info(
+      "wall thickness: LV {:.1f}-{:.1f} mm (mean {:.1f}), RV {:.1f}-{:.1f} mm (mean {:.1f})",
+      m.lv_wall.min / mm, m.lv_wall.max / mm, m.lv_wall.mean / mm, m.rv_wall.min / mm,
+      m.rv_wall.max / mm, m.rv_wall.mean / mm);
   const auto& p = m.preprocess;
   if (p.removed_fragment_voxels || p.filled_hole_voxels || p.sealed_leaks)
-    spdlog::warn("label clean-up: {} fragment voxels removed, {} hole voxels filled, {} leaks "
-                 "sealed ({} voxels)",
-                 p.removed_fragment_voxels, p.filled_hole_voxels, p.sealed_leaks, p.sealed_voxels);
+    spdlog::warn(
+        "label clean-up: {} fragment voxels removed, {} hole voxels filled, {} leaks "
+        "sealed ({} voxels)",
+        p.removed_fragment_voxels, p.filled_hole_voxels, p.sealed_leaks, p.sealed_voxels);
 }
 
 }  // namespace heart

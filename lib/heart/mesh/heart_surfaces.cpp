@@ -3,10 +3,10 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <map>
-#include <unordered_map>
 #include <cmath>
+#include <map>
 #include <sstream>
+#include <unordered_map>
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
@@ -19,11 +19,16 @@ namespace heart {
 
 const char* valve_name(int v) {
   switch (v) {
-    case kMitral: return "mitral";
-    case kAortic: return "aortic";
-    case kTricuspid: return "tricuspid";
-    case kPulmonary: return "pulmonary";
-    default: return "none";
+    case kMitral:
+      return "mitral";
+    case kAortic:
+      return "aortic";
+    case kTricuspid:
+      return "tricuspid";
+    case kPulmonary:
+      return "pulmonary";
+    default:
+      return "none";
   }
 }
 
@@ -69,11 +74,13 @@ namespace {
 
 std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& faces,
                                 const char* name, const std::string& source) {
-  RepairedSurface r = repair_surface(x, faces, 0.0, fmt::format("{} ({} endocardium)", source, name));
+  RepairedSurface r =
+      repair_surface(x, faces, 0.0, fmt::format("{} ({} endocardium)", source, name));
   if (r.cavity.rings.empty())
-    fail_input("{}: the {} endocardium has no opening: each ventricle needs its valve openings "
-               "(the blood pool must reach the outside there)",
-               source, name);
+    fail_input(
+        "{}: the {} endocardium has no opening: each ventricle needs its valve openings "
+        "(the blood pool must reach the outside there)",
+        source, name);
   std::vector<ValveRing> out;
   for (auto& ring : r.cavity.rings) {
     ValveRing v{kNoValve, ring, 0, Eigen::Vector3d::Zero()};
@@ -87,7 +94,8 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
   }
   // Tiny openings (under 5% of the largest) that touch a larger one at a vertex are a pinch
   // of its rim in the mesh: splice them into it, so each valve is one loop.
-  std::sort(out.begin(), out.end(), [](const ValveRing& a, const ValveRing& b) { return a.area > b.area; });
+  std::sort(out.begin(), out.end(),
+            [](const ValveRing& a, const ValveRing& b) { return a.area > b.area; });
   for (std::size_t i = out.size(); i-- > 1;) {
     if (out[i].area >= 0.05 * out[0].area) continue;
     for (std::size_t k = 0; k < i; ++k) {
@@ -99,7 +107,8 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
           if (big[a] == small[b]) pb = a, ps = b;
       if (pb == big.size()) continue;
       std::vector<int> merged(big.begin(), big.begin() + pb + 1);
-      for (std::size_t s = 1; s <= small.size(); ++s) merged.push_back(small[(ps + s) % small.size()]);
+      for (std::size_t s = 1; s <= small.size(); ++s)
+        merged.push_back(small[(ps + s) % small.size()]);
       merged.insert(merged.end(), big.begin() + pb + 1, big.end());
       big = std::move(merged);
       out[k].area += out[i].area;
@@ -110,9 +119,10 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
   if (out.size() > 2) {
     std::string areas;
     for (const auto& v : out) areas += fmt::format(" {:.1f}", v.area / (units::mm * units::mm));
-    fail_input("{}: the {} endocardium has {} openings (areas{} mm^2), expected the two valves; "
-               "a thin wall may be perforated: seal it in the label map",
-               source, name, out.size(), areas);
+    fail_input(
+        "{}: the {} endocardium has {} openings (areas{} mm^2), expected the two valves; "
+        "a thin wall may be perforated: seal it in the label map",
+        source, name, out.size(), areas);
   }
   return out;
 }
@@ -127,11 +137,13 @@ void assign_valves(std::vector<ValveRing>& rings, int inflow, int outflow,
     if (mine.empty()) continue;
     const ValveLandmark* best = mine.front();
     for (const auto* l : mine)
-      if ((l->position - rings[i].centre).norm() < (best->position - rings[i].centre).norm()) best = l;
+      if ((l->position - rings[i].centre).norm() < (best->position - rings[i].centre).norm())
+        best = l;
     rings[i].valve = best->valve;
   }
   if (rings.size() == 2 && rings[0].valve == rings[1].valve)
-    fail_input("the landmarks give both openings of a ventricle the {} valve", valve_name(rings[0].valve));
+    fail_input("the landmarks give both openings of a ventricle the {} valve",
+               valve_name(rings[0].valve));
 }
 
 // The label across a face is sampled from the image, so a few faces in a crevice or at a
@@ -168,7 +180,8 @@ std::vector<int> remove_label_islands(const std::vector<Triangle>& faces, std::v
       comp_size.push_back(size);
     }
     std::map<int, int> largest;
-    for (std::size_t f = 0; f < n; ++f) largest[label[f]] = std::max(largest[label[f]], comp_size[comp[f]]);
+    for (std::size_t f = 0; f < n; ++f)
+      largest[label[f]] = std::max(largest[label[f]], comp_size[comp[f]]);
     bool changed = false;
     std::vector<int> next = label;
     for (std::size_t f = 0; f < n; ++f) {
@@ -219,9 +232,9 @@ std::vector<int> remove_label_islands(const std::vector<Triangle>& faces, std::v
             for (int g : adj[f])
               if (label[g] != l) ++votes[label[g]];
             if (!votes.empty())
-              next[f] = std::max_element(votes.begin(), votes.end(), [](auto& a, auto& b) {
-                          return a.second < b.second;
-                        })->first,
+              next[f] = std::max_element(votes.begin(), votes.end(),
+                                         [](auto& a, auto& b) { return a.second < b.second; })
+                            ->first,
               changed = true;
           }
       }
@@ -244,20 +257,26 @@ HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& label
     const auto all = repair_surface(x, m.boundary, 0.0, source + " (myocardial boundary)");
     if (all.report.openings != 0) fail_input("the boundary is not closed");
   } catch (const InputError& e) {
-    fail_input("{}; the mesh is too coarse for the image's thin walls: ask for more cells "
-               "(--target-cells) or smaller ones (--cell-size, --facet-size)",
-               e.what());
+    fail_input(
+        "{}; the mesh is too coarse for the image's thin walls: ask for more cells "
+        "(--target-cells) or smaller ones (--cell-size, --facet-size)",
+        e.what());
   }
   std::vector<Triangle> outside;
   const std::vector<int> across = remove_label_islands(m.boundary, m.label_across);
   for (std::size_t f = 0; f < m.boundary.size(); ++f) {
     const int l = across[f];
-    if (l == labels.lv) out.by_tag[1].push_back(m.boundary[f]);
-    else if (l == labels.rv) out.by_tag[2].push_back(m.boundary[f]);
-    else if (l == 0) outside.push_back(m.boundary[f]);
-    else out.by_tag[4].push_back(m.boundary[f]);
+    if (l == labels.lv)
+      out.by_tag[1].push_back(m.boundary[f]);
+    else if (l == labels.rv)
+      out.by_tag[2].push_back(m.boundary[f]);
+    else if (l == 0)
+      outside.push_back(m.boundary[f]);
+    else
+      out.by_tag[4].push_back(m.boundary[f]);
   }
-  for (const auto& [present, tag, name] : {std::tuple{has_lv, 1, "LV"}, std::tuple{has_rv, 2, "RV"}})
+  for (const auto& [present, tag, name] :
+       {std::tuple{has_lv, 1, "LV"}, std::tuple{has_rv, 2, "RV"}})
     if (present && out.by_tag[tag].empty())
       fail_input("{}: the {} blood pool never touches the myocardium", source, name);
   if (has_lv) {
@@ -300,7 +319,8 @@ HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& label
   // Point valve: a vertex on two rings keeps the smaller id.
   const auto& ids = out.surfaces.point_data.at("mesh_point_id").values;
   std::unordered_map<int, int> local;
-  for (std::size_t i = 0; i < ids.size(); ++i) local[static_cast<int>(ids[i])] = static_cast<int>(i);
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    local[static_cast<int>(ids[i])] = static_cast<int>(i);
   DataArray valve{1, true, std::vector<double>(ids.size(), 0.0)};
   for (const auto& r : out.rings)
     for (int n : r.nodes) {

@@ -50,9 +50,8 @@ struct HeartSurfaces {
 // InputError (naming source) for: no faces against a pool label present in the image (the
 // cavity never touches the myocardium), an endocardium without an opening or with more than
 // two, or a boundary that is not manifold.
-HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& labels,
-                                 bool has_lv, bool has_rv,
-                                 const std::vector<ValveLandmark>& landmarks,
+HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& labels, bool has_lv,
+                                 bool has_rv, const std::vector<ValveLandmark>& landmarks,
                                  const std::string& source);
 
 // valve,x_mm,y_mm,z_mm with valve one of mitral, aortic, tricuspid, pulmonary.

@@ -1,14 +1,14 @@
 #include "heart/mesh/image_mesher.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Image_3.h>
 #include <CGAL/ImageIO.h>
+#include <CGAL/Image_3.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
+#include <CGAL/Mesh_3/initialize_triangulation_from_gray_image.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Random.h>
-#include <CGAL/Mesh_3/initialize_triangulation_from_gray_image.h>
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/refine_mesh_3.h>
 
@@ -17,9 +17,9 @@
 #include <vtkNew.h>
 
 #include <cmath>
+#include <cstring>
 #include <iostream>
 #include <sstream>
-#include <cstring>
 #include <unordered_map>
 
 #include "heart/core/error.h"
@@ -41,10 +41,12 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   const Eigen::Matrix3d D = img.direction;
   if (!(D.transpose() * D).isApprox(Eigen::Matrix3d::Identity(), 1e-6))
     fail_input("the image's direction matrix is not orthonormal (sheared grid); resample it first");
-  if (img.components != 1) fail_input("the label image has {} components, expected 1", img.components);
+  if (img.components != 1)
+    fail_input("the label image has {} components, expected 1", img.components);
 
   for (float l : img.data)
-    if (l < 0 || l > 255 || l != std::floor(l)) fail_input("label {} is not an integer in 0..255", l);
+    if (l < 0 || l > 255 || l != std::floor(l))
+      fail_input("label {} is not an integer in 0..255", l);
   // The myocardium's indicator, smoothed by a Gaussian of sigma (so that voxel staircases
   // and sharp rims do not pinch the surface), meshed as the 0.5 level set: a two-material
   // interface. Meshing all labels instead puts three-label junctions (myocardium, pool,
@@ -55,8 +57,8 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   indicator->AllocateScalars(VTK_FLOAT, 1);
   auto* ind = static_cast<float*>(indicator->GetScalarPointer());
   for (std::size_t v = 0; v < img.voxels(); ++v) ind[v] = img.data[v] == myo ? 1.0f : 0.0f;
-  const double sigma = c.smoothing >= 0 ? c.smoothing
-                                        : std::max(1e-3, 0.8 * img.spacing.maxCoeff());
+  const double sigma =
+      c.smoothing >= 0 ? c.smoothing : std::max(1e-3, 0.8 * img.spacing.maxCoeff());
   vtkNew<vtkImageGaussianSmooth> smooth;
   smooth->SetInputData(indicator);
   smooth->SetDimensionality(3);
@@ -64,7 +66,8 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
                                 sigma / img.spacing[2]);
   smooth->SetRadiusFactors(3, 3, 3);
   if (sigma > 0) smooth->Update();
-  const float* smoothed = sigma > 0 ? static_cast<const float*>(smooth->GetOutput()->GetScalarPointer()) : ind;
+  const float* smoothed =
+      sigma > 0 ? static_cast<const float*>(smooth->GetOutput()->GetScalarPointer()) : ind;
 
   // CGAL works in mm on an axis-aligned grid with its origin at voxel 0.
   _image* raw = _createImage(img.size[0], img.size[1], img.size[2], 1, img.spacing[0] / units::mm,
@@ -99,12 +102,11 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   }
   if (c3t3.triangulation().number_of_vertices() == 0)
     fail_input("no myocardium found to seed the mesh (label {})", myo);
-  CGAL::refine_mesh_3(
-      c3t3, domain, criteria, c.lloyd ? p::lloyd(p::time_limit = 0) : p::no_lloyd(),
-      c.odt ? p::odt(p::time_limit = 0) : p::no_odt(),
-      c.perturb ? p::perturb(p::time_limit = 0) : p::no_perturb(),
-      c.exude ? p::exude(p::time_limit = 0) : p::no_exude(),
-      c.manifold ? p::manifold() : p::non_manifold());
+  CGAL::refine_mesh_3(c3t3, domain, criteria, c.lloyd ? p::lloyd(p::time_limit = 0) : p::no_lloyd(),
+                      c.odt ? p::odt(p::time_limit = 0) : p::no_odt(),
+                      c.perturb ? p::perturb(p::time_limit = 0) : p::no_perturb(),
+                      c.exude ? p::exude(p::time_limit = 0) : p::no_exude(),
+                      c.manifold ? p::manifold() : p::non_manifold());
 
   // Myocardial cells, vertices renumbered in order of first use (deterministic: the
   // triangulation's iteration order is).

@@ -12,10 +12,10 @@ namespace heart {
 
 struct MeshingCriteria {
   double facet_angle_deg = 25;
-  double facet_size = 3e-3;       // m
+  double facet_size = 3e-3;        // m
   double facet_distance = 0.5e-3;  // m
   double cell_radius_edge_ratio = 3;
-  double cell_size = 3e-3;         // m
+  double cell_size = 3e-3;  // m
   bool perturb = true, exude = true, lloyd = false, odt = false;
   bool manifold = true;  // refine until the myocardium's boundary is a manifold
   // m, Gaussian standard deviation on the myocardium's indicator; negative: automatic,

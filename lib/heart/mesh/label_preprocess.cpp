@@ -62,15 +62,19 @@ Components components(const std::vector<unsigned char>& mask, const std::array<i
 
 }  // namespace
 
-PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels, const std::string& source) {
+PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels,
+                                   const std::string& source) {
   const auto& n = img.size;
   const std::size_t nv = img.voxels();
   PreprocessReport rep;
   std::size_t counts[3] = {0, 0, 0};
   for (float v : img.data) {
-    if (v == labels.myocardium) ++counts[0];
-    else if (v == labels.lv) ++counts[1];
-    else if (v == labels.rv) ++counts[2];
+    if (v == labels.myocardium)
+      ++counts[0];
+    else if (v == labels.lv)
+      ++counts[1];
+    else if (v == labels.rv)
+      ++counts[2];
   }
   if (!counts[0]) fail_input("{}: no voxel has the myocardium label {}", source, labels.myocardium);
   rep.has_lv = counts[1] > 0;
@@ -93,8 +97,8 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels, const 
     std::vector<char> enclosed(c.sizes.size(), 0);
     for (std::size_t r = 0; r < c.sizes.size(); ++r) {
       const auto& e = c.extents[r];
-      enclosed[r] = e[0] > 0 && e[2] > 0 && e[4] > 0 && e[1] < n[0] - 1 && e[3] < n[1] - 1 &&
-                    e[5] < n[2] - 1;
+      enclosed[r] =
+          e[0] > 0 && e[2] > 0 && e[4] > 0 && e[1] < n[0] - 1 && e[3] < n[1] - 1 && e[5] < n[2] - 1;
     }
     for (std::size_t v = 0; v < nv; ++v)
       if (c.rank[v] > 0 && enclosed[c.rank[v] - 1])
@@ -127,7 +131,8 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels, const 
           meets_myo = meets_myo || touches(i, j, k, static_cast<float>(labels.myocardium));
         }
     if (!meets_myo)
-      fail_input("{}: the {} blood pool (label {}) never touches the myocardium", source, name, label);
+      fail_input("{}: the {} blood pool (label {}) never touches the myocardium", source, name,
+                 label);
     const auto c = components(contact, n);
     for (std::size_t v = 0; v < nv; ++v)
       if (c.rank[v] > 2) img.data[v] = static_cast<float>(labels.myocardium), ++rep.sealed_voxels;
@@ -150,7 +155,8 @@ Image resample_labels(const Image& img, double spacing) {
   r->SetOutputOrigin(0, 0, 0);
   int ext[6] = {0, 0, 0, 0, 0, 0};
   for (int a = 0; a < 3; ++a)
-    ext[2 * a + 1] = static_cast<int>(std::floor((img.size[a] - 1) * img.spacing[a] / spacing + 1e-9));
+    ext[2 * a + 1] =
+        static_cast<int>(std::floor((img.size[a] - 1) * img.spacing[a] / spacing + 1e-9));
   r->SetOutputExtent(ext);
   r->SetInterpolationModeToNearestNeighbor();
   r->Update();

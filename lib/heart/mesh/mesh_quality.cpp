@@ -14,7 +14,8 @@ MeshQuality mesh_quality(const TetMesh& m) {
   q.tets = m.tets.size();
   q.points = static_cast<std::size_t>(m.points.cols());
   constexpr int kEdges[6][2] = {{0, 1}, {0, 2}, {0, 3}, {1, 2}, {1, 3}, {2, 3}};
-  constexpr int kFaces[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};  // face k omits vertex k
+  constexpr int kFaces[4][3] = {
+      {1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};  // face k omits vertex k
   double sum = 0;
   for (const auto& t : m.tets) {
     Eigen::Vector3d p[4];
@@ -33,7 +34,8 @@ MeshQuality mesh_quality(const TetMesh& m) {
       int others[2], k = 0;
       for (int v = 0; v < 4; ++v)
         if (v != e[0] && v != e[1]) others[k++] = v;
-      const double angle = 180 - std::acos(std::clamp(n[others[0]].dot(n[others[1]]), -1.0, 1.0)) * 180 / M_PI;
+      const double angle =
+          180 - std::acos(std::clamp(n[others[0]].dot(n[others[1]]), -1.0, 1.0)) * 180 / M_PI;
       tet_min = std::min(tet_min, angle);
       q.max_dihedral_deg = std::max(q.max_dihedral_deg, angle);
       sum += angle;
@@ -83,7 +85,8 @@ std::vector<Thickness> wall_thickness(const Points& x, const std::vector<Triangl
     double d = 1e300;
     for (std::size_t s = 0; s < inner_pts.size(); ++s) {
       if (inner_pts[s].cols() == 0) continue;
-      const double ds = std::sqrt((inner_pts[s].colwise() - x.col(v)).colwise().squaredNorm().minCoeff());
+      const double ds =
+          std::sqrt((inner_pts[s].colwise() - x.col(v)).colwise().squaredNorm().minCoeff());
       if (ds < d) d = ds, best = static_cast<int>(s);
     }
     if (best < 0) continue;
@@ -94,8 +97,10 @@ std::vector<Thickness> wall_thickness(const Points& x, const std::vector<Triangl
     ++t.samples;
   }
   for (auto& t : th) {
-    if (t.samples) t.mean /= static_cast<double>(t.samples);
-    else t.min = 0;
+    if (t.samples)
+      t.mean /= static_cast<double>(t.samples);
+    else
+      t.min = 0;
   }
   return th;
 }

@@ -125,8 +125,10 @@ RepairedSurface repair_surface(const Points& x, const std::vector<Triangle>& inp
       if (seen[order[i]] == seen[order[i - 1]]) keep[order[i]] = 0;
     std::vector<Triangle> kept;
     for (std::size_t i = 0; i < tris.size(); ++i)
-      if (keep[i]) kept.push_back(tris[i]);
-      else ++rep.dropped_triangles;
+      if (keep[i])
+        kept.push_back(tris[i]);
+      else
+        ++rep.dropped_triangles;
     tris.swap(kept);
   }
   if (tris.empty()) fail_input("{}: no triangles left after welding (all degenerate)", source);
@@ -184,9 +186,10 @@ RepairedSurface repair_surface(const Points& x, const std::vector<Triangle>& inp
           piece[nb.tri] = n_pieces;
           q.push(nb.tri);
         } else if (flip[nb.tri] != want) {
-          fail_input("{}: the surface cannot be oriented (it is non-orientable, like a Moebius "
-                     "strip, near {})",
-                     source, where(x, tris[t][0]));
+          fail_input(
+              "{}: the surface cannot be oriented (it is non-orientable, like a Moebius "
+              "strip, near {})",
+              source, where(x, tris[t][0]));
         }
       }
     }
@@ -239,7 +242,8 @@ RepairedSurface repair_surface(const Points& x, const std::vector<Triangle>& inp
       ring.push_back(h.first);
       h = successor(h);
     } while (h != start && ring.size() <= boundary.size());
-    if (h != start) fail_input("{}: an opening does not close into a loop at {}", source, where(x, start.first));
+    if (h != start)
+      fail_input("{}: an opening does not close into a loop at {}", source, where(x, start.first));
     rings.push_back(std::move(ring));
     ring_piece.push_back(piece[tri_of.at(start)]);
   }

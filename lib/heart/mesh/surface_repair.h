@@ -12,13 +12,13 @@
 namespace heart {
 
 struct SurfaceReport {
-  int patches = 0;              // connected pieces as given, before welding
-  int components = 0;           // connected pieces after welding
-  int openings = 0;             // boundary loops, each closed by a fan
-  int welded_vertices = 0;      // vertices merged into another one
-  int flipped_triangles = 0;    // triangles whose orientation was reversed
-  int dropped_triangles = 0;    // degenerate after welding, or duplicates
-  int touching_vertices = 0;    // vertices where openings touch (or one opening pinches)
+  int patches = 0;            // connected pieces as given, before welding
+  int components = 0;         // connected pieces after welding
+  int openings = 0;           // boundary loops, each closed by a fan
+  int welded_vertices = 0;    // vertices merged into another one
+  int flipped_triangles = 0;  // triangles whose orientation was reversed
+  int dropped_triangles = 0;  // degenerate after welding, or duplicates
+  int touching_vertices = 0;  // vertices where openings touch (or one opening pinches)
 };
 
 struct RepairedSurface {

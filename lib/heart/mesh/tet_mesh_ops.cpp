@@ -71,7 +71,8 @@ std::size_t remove_pinches(TetMesh& mesh) {
       std::vector<int> around;  // tets containing the edge
       for (int c = 0; c < static_cast<int>(mesh.tets.size()); ++c) {
         const auto& t = mesh.tets[c];
-        if (std::find(t.begin(), t.end(), a) != t.end() && std::find(t.begin(), t.end(), b) != t.end())
+        if (std::find(t.begin(), t.end(), a) != t.end() &&
+            std::find(t.begin(), t.end(), b) != t.end())
           around.push_back(c);
       }
       // Fans: tets around the edge connected through faces that contain the edge.
@@ -104,8 +105,10 @@ std::size_t remove_pinches(TetMesh& mesh) {
     std::vector<Tetrahedron> tets;
     std::vector<std::size_t> kept;
     for (std::size_t c = 0; c < mesh.tets.size(); ++c)
-      if (!drop[c]) tets.push_back(mesh.tets[c]), kept.push_back(c);
-      else ++removed;
+      if (!drop[c])
+        tets.push_back(mesh.tets[c]), kept.push_back(c);
+      else
+        ++removed;
     for (auto& [name, arr] : mesh.cell_data) {
       std::vector<double> v;
       for (std::size_t c : kept)

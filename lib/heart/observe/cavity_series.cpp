@@ -24,10 +24,11 @@ SurfaceSeriesVolumes surface_series_volumes(const std::vector<std::filesystem::p
   for (std::size_t k = 1; k < files.size(); ++k) {
     const SurfaceMesh s = io::read_surface(files[k]);
     if (s.points.cols() != first.points.cols() || s.triangles != first.triangles)
-      fail_input("{}: {} points and {} triangles, frame 0 ({}) has {} and {}, with the same "
-                 "connectivity expected: a series must share one topology",
-                 files[k].string(), s.points.cols(), s.triangles.size(), files[0].string(),
-                 first.points.cols(), first.triangles.size());
+      fail_input(
+          "{}: {} points and {} triangles, frame 0 ({}) has {} and {}, with the same "
+          "connectivity expected: a series must share one topology",
+          files[k].string(), s.points.cols(), s.triangles.size(), files[0].string(),
+          first.points.cols(), first.triangles.size());
     out.volume.push_back(cavity_volume(repaired.cavity, s.points));
     progress.advance();
   }
@@ -42,9 +43,10 @@ std::vector<NamedCavity> mesh_cavities(const SurfaceMesh& surfaces, const std::s
                                        static_cast<std::size_t>(surfaces.points.cols()), source);
   for (double id : ids.values)
     if (id < 0 || id >= static_cast<double>(n_mesh_points) || id != std::floor(id))
-      fail_input("{}: mesh_point_id {} is not a point of the mesh ({} points): surfaces and "
-                 "mesh do not belong together",
-                 source, id, n_mesh_points);
+      fail_input(
+          "{}: mesh_point_id {} is not a point of the mesh ({} points): surfaces and "
+          "mesh do not belong together",
+          source, id, n_mesh_points);
   std::vector<NamedCavity> out;
   for (const auto& [name, value] : {std::pair{"LV", 1}, std::pair{"RV", 2}}) {
     std::vector<Triangle> tris;

@@ -20,7 +20,8 @@ double wrap(double t, double t0, double period) {
 }  // namespace
 
 void check_curve(const Curve& c, const char* source) {
-  if (c.t.size() != c.v.size()) fail_runtime("{}: {} times for {} values", source, c.t.size(), c.v.size());
+  if (c.t.size() != c.v.size())
+    fail_runtime("{}: {} times for {} values", source, c.t.size(), c.v.size());
   if (c.t.size() < 3) fail_input("{}: {} samples, a curve needs at least 3", source, c.t.size());
   for (std::size_t i = 1; i < c.t.size(); ++i)
     if (!(c.t[i] > c.t[i - 1]))
@@ -50,8 +51,8 @@ std::vector<double> outflow(const Curve& c) {
         q[i] = -deriv3(c.t[n - 2], c.v[n - 2], c.t[n - 1], c.v[n - 1], c.t[0] + T, c.v[0]);
     } else if (i == 0) {  // one-sided, second order: parabola through the first three
       const double h1 = c.t[1] - c.t[0], h2 = c.t[2] - c.t[0];
-      const double d = (h2 * h2 * (c.v[1] - c.v[0]) - h1 * h1 * (c.v[2] - c.v[0])) /
-                       (h1 * h2 * (h2 - h1));
+      const double d =
+          (h2 * h2 * (c.v[1] - c.v[0]) - h1 * h1 * (c.v[2] - c.v[0])) / (h1 * h2 * (h2 - h1));
       q[i] = -d;
     } else {
       const double h1 = c.t[n - 1] - c.t[n - 2], h2 = c.t[n - 1] - c.t[n - 3];
@@ -167,8 +168,10 @@ double best_time_shift(const Curve& a, const Curve& b) {
   const double g = 0.6180339887498949;
   double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo), f1 = msd(x1), f2 = msd(x2);
   for (int it = 0; it < 60; ++it) {
-    if (f1 < f2) hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = msd(x1);
-    else lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = msd(x2);
+    if (f1 < f2)
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - g * (hi - lo), f1 = msd(x1);
+    else
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + g * (hi - lo), f2 = msd(x2);
   }
   double s = 0.5 * (lo + hi);
   s = std::fmod(s, T);

@@ -36,7 +36,7 @@ Observations observe(const FlowCurve& f) {
 
 std::vector<NamedValue> named_values(const Observations& o) {
   using units::mL;
-  return {{"V_min", "mL", o.v_min / mL}, {"q_max", "mL_s", o.q_max / mL},
+  return {{"V_min", "mL", o.v_min / mL},   {"q_max", "mL_s", o.q_max / mL},
           {"q_min", "mL_s", o.q_min / mL}, {"EDV", "mL", o.edv / mL},
           {"ESV", "mL", o.esv / mL},       {"EF", "pct", 100 * o.ef}};
 }

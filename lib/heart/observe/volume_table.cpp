@@ -33,8 +33,9 @@ std::pair<std::vector<double>, std::optional<double>> frame_times(const FrameTim
                                                                   std::size_t n) {
   if (timing.period && timing.dt) fail_input("give --period or --dt, not both");
   if (!timing.period && !timing.dt)
-    fail_input("the frame times are unknown: give --period SECONDS (frames evenly spaced over "
-               "one beat) or --dt SECONDS");
+    fail_input(
+        "the frame times are unknown: give --period SECONDS (frames evenly spaced over "
+        "one beat) or --dt SECONDS");
   const double step = timing.period ? *timing.period / static_cast<double>(n) : *timing.dt;
   if (!(step > 0)) fail_input("--period and --dt must be positive");
   std::vector<double> t(n);
@@ -66,9 +67,10 @@ Curve read_volume_curve(const io::Table& table, const std::string& ventricle,
       for (std::size_t i = 1; i < n; ++i) steps.push_back(c.t[i] - c.t[i - 1]);
       const auto [lo, hi] = std::minmax_element(steps.begin(), steps.end());
       if (*hi - *lo > 1e-3 * *hi)
-        fail_input("{}: samples are not evenly spaced in t_s ({} to {} s apart); give --period "
-                   "or --non-periodic",
-                   src, *lo, *hi);
+        fail_input(
+            "{}: samples are not evenly spaced in t_s ({} to {} s apart); give --period "
+            "or --non-periodic",
+            src, *lo, *hi);
       c.period = (c.t.back() - c.t.front()) * static_cast<double>(n) / static_cast<double>(n - 1);
     }
   }

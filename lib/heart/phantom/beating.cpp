@@ -12,8 +12,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 struct Segment {
-  double start, end;   // fractions of the period
-  double from, to;     // volume fraction, in units of ef below 1
+  double start, end;  // fractions of the period
+  double from, to;    // volume fraction, in units of ef below 1
 };
 // f = 1 - ef * level; levels: 0 end-diastole, 1 end-systole.
 constexpr Segment kSegments[] = {

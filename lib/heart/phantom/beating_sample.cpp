@@ -1,7 +1,7 @@
 #include "heart/phantom/beating_sample.h"
 
-#include <Eigen/Geometry>
 #include <spdlog/spdlog.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 
@@ -20,7 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string frame_name(int k, const char* ext) { return fmt::format("frame_{:03d}{}", k, ext); }
+std::string frame_name(int k, const char* ext) {
+  return fmt::format("frame_{:03d}{}", k, ext);
+}
 
 // A surface as two patches split at the x-z plane, each with its own copy of the seam
 // vertices, the second patch wound the other way.
@@ -60,8 +62,7 @@ void write_beating_sample(const fs::path& folder, const BeatingSampleOptions& o)
   using units::mm;
   if (o.frames < 3) fail_input("--frames {}: at least 3 frames", o.frames);
   if (!(o.period > 0)) fail_input("--period must be positive");
-  if (o.field_extension != ".mha" && o.field_extension != ".nii.gz" &&
-      o.field_extension != ".nii")
+  if (o.field_extension != ".mha" && o.field_extension != ".nii.gz" && o.field_extension != ".nii")
     fail_input("field format '{}': expected .mha, .nii or .nii.gz", o.field_extension);
   const auto chambers = two_chamber_heart(o.period);
 
@@ -100,7 +101,8 @@ void write_beating_sample(const fs::path& folder, const BeatingSampleOptions& o)
   Image grid;
   grid.components = 3;
   grid.spacing = Eigen::Vector3d::Constant(o.field_spacing);
-  grid.direction = Eigen::AngleAxisd(0.35, Eigen::Vector3d(1, 1, 1).normalized()).toRotationMatrix();
+  grid.direction =
+      Eigen::AngleAxisd(0.35, Eigen::Vector3d(1, 1, 1).normalized()).toRotationMatrix();
   {
     const Points local = grid.direction.transpose() * mesh.points;
     const Eigen::Vector3d lo = local.rowwise().minCoeff().array() - 2 * o.field_spacing;
@@ -114,17 +116,15 @@ void write_beating_sample(const fs::path& folder, const BeatingSampleOptions& o)
   io::write_tet_mesh(out.add(folder / "mesh" / "mesh.vtu"), mesh);
   io::write_surface(out.add(folder / "mesh" / "surfaces.vtp"), surfaces);
 
-  const SurfaceMesh lv_surface = ellipsoid_surface(chambers[0].shell.endo,
-                                                   o.surface_circumferential,
-                                                   o.surface_longitudinal);
+  const SurfaceMesh lv_surface =
+      ellipsoid_surface(chambers[0].shell.endo, o.surface_circumferential, o.surface_longitudinal);
   const SurfaceMesh lv_patches = as_two_patches(lv_surface, Eigen::Vector3d::Zero());
-  SurfaceMesh rv_surface = ellipsoid_surface(chambers[1].shell.endo, o.surface_circumferential,
-                                             o.surface_longitudinal);
+  SurfaceMesh rv_surface =
+      ellipsoid_surface(chambers[1].shell.endo, o.surface_circumferential, o.surface_longitudinal);
   rv_surface.points.colwise() += chambers[1].shell.offset;
 
   std::vector<io::SeriesEntry> entries;
-  std::vector<double> t(o.frames), v_lv(o.frames), v_rv(o.frames), q_lv(o.frames),
-      q_rv(o.frames);
+  std::vector<double> t(o.frames), v_lv(o.frames), v_rv(o.frames), q_lv(o.frames), q_rv(o.frames);
   const double v0_lv = enclosed_volume(chambers[0].shell.endo);
   const double v0_rv = enclosed_volume(chambers[1].shell.endo);
   cli::Progress progress("sample frames", o.frames);

@@ -17,9 +17,9 @@ namespace heart::phantom {
 
 struct BeatingSampleOptions {
   int frames = 30;
-  double period = 0.93;                // s
-  double field_spacing = 4e-3;         // m
-  std::string field_extension = ".mha";  // or .nii.gz
+  double period = 0.93;                                         // s
+  double field_spacing = 4e-3;                                  // m
+  std::string field_extension = ".mha";                         // or .nii.gz
   int circumferential = 36, longitudinal = 18, transmural = 3;  // mesh resolution
   int surface_circumferential = 64, surface_longitudinal = 32;  // exported surfaces
 };

@@ -21,7 +21,8 @@ TaggedMesh land_ellipsoid(int n) {
   out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
   std::vector<Triangle> tris;
   std::vector<int> tags;
-  for (const auto& [faces, tag] : {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
+  for (const auto& [faces, tag] :
+       {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
     for (const auto& t : *faces) tris.push_back(t), tags.push_back(tag);
   out.surfaces = extract_surface(out.mesh.points, tris, tags);
   return out;
@@ -43,7 +44,8 @@ TetMesh slab(const Eigen::Vector3d& size, double h, const Eigen::Vector3d& fibre
     for (int j = 0; j <= n[1]; ++j)
       for (int i = 0; i <= n[0]; ++i) m.points.col(id(i, j, k)) = Eigen::Vector3d(i, j, k) * h;
   // Kuhn split: the six monotone paths from corner 0 to corner 7 of each cube.
-  static constexpr int kPaths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  static constexpr int kPaths[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2},
+                                       {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
   for (int k = 0; k < n[2]; ++k)
     for (int j = 0; j < n[1]; ++j)
       for (int i = 0; i < n[0]; ++i)
@@ -60,7 +62,8 @@ TetMesh slab(const Eigen::Vector3d& size, double h, const Eigen::Vector3d& fibre
   orient_positively(m.points, m.tets);
   const Eigen::Vector3d f = fibre.normalized();
   DataArray fib{3, false, {}};
-  for (std::size_t c = 0; c < m.tets.size(); ++c) fib.values.insert(fib.values.end(), {f.x(), f.y(), f.z()});
+  for (std::size_t c = 0; c < m.tets.size(); ++c)
+    fib.values.insert(fib.values.end(), {f.x(), f.y(), f.z()});
   m.cell_data["fibre"] = std::move(fib);
   m.cell_data["region"] = {1, true, std::vector<double>(m.tets.size(), 1.0)};
   return m;

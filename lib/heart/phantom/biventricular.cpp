@@ -8,10 +8,14 @@ namespace heart::phantom {
 
 int Labels::of(Tissue t) const {
   switch (t) {
-    case Tissue::Myocardium: return myocardium;
-    case Tissue::LVBlood: return lv;
-    case Tissue::RVBlood: return rv;
-    default: return 0;
+    case Tissue::Myocardium:
+      return myocardium;
+    case Tissue::LVBlood:
+      return lv;
+    case Tissue::RVBlood:
+      return rv;
+    default:
+      return 0;
   }
 }
 
@@ -51,10 +55,17 @@ BiventricularVolumes volumes(const BiventricularShape& s, double step) {
   for (double z = z0 + h / 2; z < z1; z += h)
     for (double y = y0 + h / 2; y < y1; y += h)
       for (double x = x0 + h / 2; x < x1; x += h) switch (s.at({x, y, z})) {
-          case Tissue::LVBlood: v.lv += dv; break;
-          case Tissue::RVBlood: v.rv += dv; break;
-          case Tissue::Myocardium: v.myocardium += dv; break;
-          default: break;
+          case Tissue::LVBlood:
+            v.lv += dv;
+            break;
+          case Tissue::RVBlood:
+            v.rv += dv;
+            break;
+          case Tissue::Myocardium:
+            v.myocardium += dv;
+            break;
+          default:
+            break;
         }
   return v;
 }

@@ -30,9 +30,9 @@ struct BiventricularShape {
   double lv_endo_rs = 27e-3, lv_endo_rl = 62e-3, lv_epi_rs = 37e-3, lv_epi_rl = 72e-3;
   double rv_x = 34e-3, rv_ax = 42e-3, rv_ay = 36e-3, rv_c = 60e-3, rv_wall = 4e-3;
   double base_z = 15e-3, cap = 8e-3;
-  Valve valves[4] = {{{-9e-3, -3e-3}, 11e-3, Tissue::LVBlood},   // mitral
-                     {{14e-3, 8e-3}, 7.5e-3, Tissue::LVBlood},   // aortic
-                     {{48e-3, -8e-3}, 10e-3, Tissue::RVBlood},   // tricuspid
+  Valve valves[4] = {{{-9e-3, -3e-3}, 11e-3, Tissue::LVBlood},  // mitral
+                     {{14e-3, 8e-3}, 7.5e-3, Tissue::LVBlood},  // aortic
+                     {{48e-3, -8e-3}, 10e-3, Tissue::RVBlood},  // tricuspid
                      {{52e-3, 19e-3}, 8e-3, Tissue::RVBlood}};  // pulmonary
 
   Tissue at(const Eigen::Vector3d& p) const;  // p in the heart's frame

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "heart/core/error.h"
 #include <Eigen/Geometry>
+#include "heart/core/error.h"
 
 #include "heart/mesh/tet_mesh_ops.h"
 
@@ -43,8 +43,8 @@ SurfaceMesh ellipsoid_surface(const TruncatedEllipsoid& e, int nc, int nl) {
     }
   // Outward at the apex means pointing to -z; the winding above depends on the sign of sin(mu).
   const Triangle& t0 = s.triangles.front();
-  const Eigen::Vector3d n = (s.points.col(t0[1]) - s.points.col(t0[0]))
-                                .cross(s.points.col(t0[2]) - s.points.col(t0[0]));
+  const Eigen::Vector3d n =
+      (s.points.col(t0[1]) - s.points.col(t0[0])).cross(s.points.col(t0[2]) - s.points.col(t0[0]));
   if (n.z() > 0)
     for (auto& t : s.triangles) std::swap(t[1], t[2]);
   return s;
@@ -67,9 +67,9 @@ ShellMesh ellipsoid_shell(const Shell& shell, int nc, int nl, int nt) {
   // Prism (a,b,c) below, (a',b',c') above, split into 3 tets by the lowest-index rule.
   for (int j = 0; j < nt; ++j)
     for (const auto& t : layer_tris) {
-      int v[6] = {t[0] + j * per_layer, t[1] + j * per_layer, t[2] + j * per_layer,
-                  t[0] + (j + 1) * per_layer, t[1] + (j + 1) * per_layer,
-                  t[2] + (j + 1) * per_layer};
+      int v[6] = {t[0] + j * per_layer,       t[1] + j * per_layer,
+                  t[2] + j * per_layer,       t[0] + (j + 1) * per_layer,
+                  t[1] + (j + 1) * per_layer, t[2] + (j + 1) * per_layer};
       // Rotate/mirror the prism so that its smallest vertex is v[0].
       static constexpr int kPerm[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3},
                                           {2, 0, 1, 5, 3, 4}, {3, 5, 4, 0, 2, 1},
