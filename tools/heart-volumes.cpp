@@ -102,11 +102,10 @@ int main(int argc, char** argv) {
         ventricles.push_back({c.name, {}});
       }
       // Only the cavities' nodes need moving.
-      std::vector<int> used;
+      std::vector<Triangle> all;
       for (const auto& c : cavities)
-        for (const auto& t : c.cavity.triangles) used.insert(used.end(), t.begin(), t.end());
-      std::sort(used.begin(), used.end());
-      used.erase(std::unique(used.begin(), used.end()), used.end());
+        all.insert(all.end(), c.cavity.triangles.begin(), c.cavity.triangles.end());
+      const std::vector<int> used = unique_nodes(all);
       Points ed(3, static_cast<Eigen::Index>(used.size()));
       for (std::size_t i = 0; i < used.size(); ++i) ed.col(i) = mesh.points.col(used[i]);
 

@@ -36,6 +36,9 @@ struct SurfaceMesh {
   ArrayMap point_data, cell_data;
 };
 
+// The distinct node indices of a set of triangles, sorted.
+std::vector<int> unique_nodes(const std::vector<Triangle>& triangles);
+
 // The array `name` with the expected number of components and tuples; InputError naming
 // `source` and the array otherwise.
 const DataArray& require_array(const ArrayMap& arrays, const std::string& name, int components,

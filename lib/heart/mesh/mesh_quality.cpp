@@ -60,17 +60,10 @@ MeshQuality mesh_quality(const TetMesh& m) {
 
 std::vector<Thickness> wall_thickness(const Points& x, const std::vector<Triangle>& outer,
                                       const std::vector<std::vector<Triangle>>& inners) {
-  auto vertices = [](const std::vector<Triangle>& tris) {
-    std::vector<int> v;
-    for (const auto& t : tris) v.insert(v.end(), t.begin(), t.end());
-    std::sort(v.begin(), v.end());
-    v.erase(std::unique(v.begin(), v.end()), v.end());
-    return v;
-  };
   std::vector<Points> inner_pts;
   std::vector<int> on_inner;  // outer vertices shared with an inner surface (at the rings)
   for (const auto& tris : inners) {
-    const auto in = vertices(tris);
+    const auto in = unique_nodes(tris);
     on_inner.insert(on_inner.end(), in.begin(), in.end());
     Points p(3, static_cast<Eigen::Index>(in.size()));
     for (std::size_t i = 0; i < in.size(); ++i) p.col(i) = x.col(in[i]);
@@ -79,7 +72,7 @@ std::vector<Thickness> wall_thickness(const Points& x, const std::vector<Triangl
   std::vector<Thickness> th(inners.size());
   for (auto& t : th) t.min = 1e300;
   std::sort(on_inner.begin(), on_inner.end());
-  for (int v : vertices(outer)) {  // brute force: a few thousand by a few thousand points
+  for (int v : unique_nodes(outer)) {  // brute force: a few thousand by a few thousand points
     if (std::binary_search(on_inner.begin(), on_inner.end(), v)) continue;
     int best = -1;
     double d = 1e300;

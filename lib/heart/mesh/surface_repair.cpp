@@ -97,10 +97,7 @@ RepairedSurface repair_surface(const Points& x, const std::vector<Triangle>& inp
   rep.patches = count_components(input, n);
 
   // 1. Weld, then drop triangles that became degenerate and exact duplicates.
-  std::vector<int> used;
-  for (const auto& t : input) used.insert(used.end(), t.begin(), t.end());
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
+  const std::vector<int> used = unique_nodes(input);
   const std::vector<int> vmap = weld(x, used, weld_tolerance, rep.welded_vertices);
   std::vector<Triangle> tris;
   std::vector<std::array<int, 3>> seen;

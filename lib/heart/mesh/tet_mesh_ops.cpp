@@ -145,10 +145,7 @@ std::size_t remove_pinches(TetMesh& mesh) {
 
 SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles) {
   SurfaceMesh s;
-  std::vector<int> ids;
-  for (const auto& t : triangles) ids.insert(ids.end(), t.begin(), t.end());
-  std::sort(ids.begin(), ids.end());
-  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  const std::vector<int> ids = unique_nodes(triangles);
   std::unordered_map<int, int> local;
   s.points.resize(3, static_cast<Eigen::Index>(ids.size()));
   DataArray id_array{1, true, {}};
