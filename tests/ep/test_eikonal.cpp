@@ -63,9 +63,9 @@ TEST(Eikonal, PlaneWaveIsExactWithThePrescribedInflowFace) {
       f * f.transpose() + (Eigen::Matrix3d::Identity() - f * f.transpose()) / r;
   const Eigen::Vector3d ex = Eigen::Vector3d::UnitX();
   const Eigen::Vector3d grad = M * ex / (v * std::sqrt(ex.dot(M * ex)));
-  std::vector<std::pair<int, double>> inflow;
+  EikonalSeeds inflow;
   for (Eigen::Index i = 0; i < m.points.cols(); ++i)
-    if (m.points(0, i) < 1e-12) inflow.emplace_back(static_cast<int>(i), grad.dot(m.points.col(i)));
+    if (m.points(0, i) < 1e-12) inflow.add_node(static_cast<int>(i), grad.dot(m.points.col(i)));
   const EikonalSolver solver(m, fibres, {v, r});
   const auto T = solver.solve(inflow);
   double worst = 0;
@@ -76,38 +76,49 @@ TEST(Eikonal, PlaneWaveIsExactWithThePrescribedInflowFace) {
 
 TEST(Eikonal, PointSourceConvergesUnderRefinement) {
   // Max relative error over the 20 x 7 x 3 mm slab, source at its centre, exact values within
-  // 2 mm. First order: halving h about halves the error. (Measured at 0.25 mm: 2.2% for r = 1,
-  // 3.1% for r = 0.2 along x, under 2% for r = 0.2 oblique; the issue asks under 2% for all.)
+  // 2 mm. The issue asks under 2% at 0.25 mm; with source factoring it is 0.08% (r = 1), 0.35%
+  // (r = 0.2 along x) and 0.09% (r = 0.2 oblique), and falls faster than first order.
   for (const Case& c :
        {Case{0.25, 1.0, {1, 0, 0}}, Case{0.25, 0.2, {1, 0, 0}}, Case{0.25, 0.2, kOblique}}) {
     const double fine = point_source_error(c);
     const double coarse = point_source_error({2 * c.spacing, c.r, c.fibre});
-    EXPECT_LT(fine, 0.65 * coarse) << "no convergence: " << coarse << " -> " << fine;
-    EXPECT_LT(fine, 0.035) << "r " << c.r << " fibre " << c.fibre.transpose();
+    EXPECT_LT(fine, 0.5 * coarse) << "no convergence: " << coarse << " -> " << fine;
+    EXPECT_LT(fine, 0.005) << "r " << c.r << " fibre " << c.fibre.transpose();
   }
 }
 
 TEST(Eikonal, TwoFrontsGiveTheMinimum) {
-  // The exact answer is min(t_a + |x - a| / v, t_b + |x - b| / v). Where the fronts meet, the
-  // discrete solution may interpolate between them and come out a little earlier than either
-  // single-front run, never later; its error against the exact minimum is no worse than the
-  // single fronts' own.
-  const TetMesh m = phantom::slab(Eigen::Vector3d(10, 4, 2) * mm, 0.5 * mm, {1, 0, 0});
-  const double v = 0.9, tb = 0.002;
-  const EikonalSolver solver(m, {}, {v, 1.0});
-  const Eigen::Vector3d a = Eigen::Vector3d(2, 2, 1) * mm, b = Eigen::Vector3d(8, 2, 1) * mm;
-  auto pa = solver.point_onset(a, 0), pb = solver.point_onset(b, tb);
-  const auto Ta = solver.solve(pa), Tb = solver.solve(pb);
-  pa.insert(pa.end(), pb.begin(), pb.end());
-  const auto T = solver.solve(pa);
-  double err = 0, err_single = 0;
-  for (Eigen::Index i = 0; i < m.points.cols(); ++i) {
-    ASSERT_LE(T[i], std::min(Ta[i], Tb[i]) + 1e-12) << i;
-    const double ea = (m.points.col(i) - a).norm() / v, eb = tb + (m.points.col(i) - b).norm() / v;
-    err = std::max(err, std::abs(T[i] - std::min(ea, eb)) / std::min(ea, eb));
-    if (ea > 0) err_single = std::max(err_single, std::abs(Ta[i] - ea) / ea);
-  }
-  EXPECT_LE(err, err_single + 1e-9);
+  // The exact answer is min(t_a + |x - a| / v, t_b + |x - b| / v). Away from where the fronts
+  // meet (more than two cells' travel time apart) the two-front run is as accurate as each
+  // front alone. Where they meet, the kink of the minimum is interpolated, so the discrete
+  // solution comes out a little early (never later than either single front), by an error that
+  // falls under refinement.
+  auto run = [](double h) {
+    const TetMesh m = phantom::slab(Eigen::Vector3d(10, 4, 2) * mm, h * mm, {1, 0, 0});
+    const double v = 0.9, tb = 0.002;
+    const EikonalSolver solver(m, {}, {v, 1.0});
+    const Eigen::Vector3d a = Eigen::Vector3d(2, 2, 1) * mm, b = Eigen::Vector3d(8, 2, 1) * mm;
+    auto pa = solver.point_onset(a, 0), pb = solver.point_onset(b, tb);
+    const auto Ta = solver.solve(pa), Tb = solver.solve(pb);
+    pa.append(pb);
+    const auto T = solver.solve(pa);
+    double err = 0, far = 0, single = 0;
+    for (Eigen::Index i = 0; i < m.points.cols(); ++i) {
+      EXPECT_LE(T[i], std::min(Ta[i], Tb[i]) + 1e-12) << i;
+      const double ea = (m.points.col(i) - a).norm() / v;
+      const double eb = tb + (m.points.col(i) - b).norm() / v, e = std::min(ea, eb);
+      const double rel = std::abs(T[i] - e) / e;
+      err = std::max(err, rel);
+      if (std::abs(ea - eb) > 2 * h * mm / v) far = std::max(far, rel);
+      if (ea > 0) single = std::max(single, std::abs(Ta[i] - ea) / ea);
+      if (eb > tb) single = std::max(single, std::abs(Tb[i] - eb) / (eb - tb));
+    }
+    EXPECT_LE(far, single + 1e-9) << "h " << h;
+    return err;
+  };
+  const double coarse = run(0.5), fine = run(0.25);
+  EXPECT_LT(fine, 0.8 * coarse);
+  EXPECT_LT(fine, 0.01);
 }
 
 TEST(Eikonal, IndependentOfNodeNumbering) {

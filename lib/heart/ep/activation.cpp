@@ -1,6 +1,7 @@
 #include "heart/ep/activation.h"
 
 #include <algorithm>
+#include <chrono>
 #include <map>
 
 #include "heart/core/error.h"
@@ -64,11 +65,8 @@ Onsets read_onsets(const std::filesystem::path& path) {
 Activation activate(const TetMesh& mesh, const SurfaceMesh* surfaces, const Onsets& onsets,
                     const EikonalMedium& medium, const Restitution& r, const std::string& source) {
   const EikonalSolver solver(mesh, fibres_of(mesh, medium.anisotropy < 1, source), medium);
-  std::vector<std::pair<int, double>> prescribed;
-  for (const auto& [p, t] : onsets.points) {
-    const auto nodes = solver.point_onset(p, t);
-    prescribed.insert(prescribed.end(), nodes.begin(), nodes.end());
-  }
+  EikonalSeeds prescribed;
+  for (const auto& [p, t] : onsets.points) prescribed.append(solver.point_onset(p, t));
   if (!onsets.regions.empty()) {
     if (!surfaces) fail_input("region onsets need --surfaces");
     const auto& tag =
@@ -76,21 +74,23 @@ Activation activate(const TetMesh& mesh, const SurfaceMesh* surfaces, const Onse
     const auto& ids = require_array(surfaces->point_data, "mesh_point_id", 1,
                                     static_cast<std::size_t>(surfaces->points.cols()), "surfaces");
     for (const auto& [region, t] : onsets.regions) {
-      std::size_t before = prescribed.size();
+      std::size_t before = prescribed.nodes.size();
       for (std::size_t f = 0; f < surfaces->triangles.size(); ++f)
         if (tag.values[f] == region)
           for (int v : surfaces->triangles[f]) {
             const int id = static_cast<int>(ids.values[v]);
             if (id < 0 || id >= mesh.points.cols())
               fail_input("surfaces: mesh_point_id {} is not a mesh point", id);
-            prescribed.emplace_back(id, t);
+            prescribed.add_node(id, t);
           }
-      if (prescribed.size() == before)
+      if (prescribed.nodes.size() == before)
         fail_input("surfaces: no triangles with tag {} for the onset region", region);
     }
   }
   Activation a;
+  const auto start = std::chrono::steady_clock::now();
   a.depolarisation = solver.solve(prescribed);
+  a.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   a.local_solves = solver.updates();
   a.apd = restitution_apd(r.apd_max, r.tau, r.period, &a.restitution_beats);
   a.repolarisation = a.depolarisation;

@@ -31,6 +31,7 @@ struct Activation {
   double apd = 0;                                      // s
   int restitution_beats = 0;
   std::size_t local_solves = 0;
+  double solve_seconds = 0;  // the Eikonal propagation alone (wall clock)
 };
 
 // surfaces: needed for region onsets (cell tag, point mesh_point_id).
