@@ -1,5 +1,6 @@
 # The bundled synthetic patients, made by heart-phantom:
-#   patients/phantom  the biventricular labelled image, meshed by heart-mesh;
+#   patients/phantom  the biventricular labelled image, meshed by heart-mesh, with fibres and
+#                     activation times;
 #   patients/sample   a beating two-chamber heart with an analytic volume curve: the volume
 #                     stage runs on it by all three routes and is compared with the truth.
 SAMPLE ?= patients/sample
@@ -12,9 +13,11 @@ $(PHANTOM)/labels.mha:
 	$(BIN)/heart-phantom -o $@ --volumes $(PHANTOM)/exact_volumes.csv
 
 sample-mesh: $(PHANTOM)/labels.mha
-	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(PHANTOM) mesh
+	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(PHANTOM) mesh activation
 	@echo "Mesh of $(PHANTOM) ($(PHANTOM)/mesh/quality.csv); exact cavities: $$(tail -1 $(PHANTOM)/exact_volumes.csv) mL (LV,RV,myocardium)"
 	@awk -F, 'NR>1{printf "  %-26s %s\n",$$1,$$2}' $(PHANTOM)/mesh/quality.csv
+	@echo "Activation of $(PHANTOM) from both endocardia at t = 0 ($(PHANTOM)/ep/activation.csv):"
+	@awk -F, 'NR>1{printf "  %-26s %s\n",$$1,$$2}' $(PHANTOM)/ep/activation.csv
 
 $(SAMPLE)/truth.csv:
 	$(BIN)/heart-phantom --beating $(SAMPLE) --period 0.93 --frames 30
