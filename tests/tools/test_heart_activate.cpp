@@ -44,9 +44,9 @@ TEST(HeartActivate, PointOnsetWritesTimesAndSummary) {
   EXPECT_EQ(s.text("quantity")[0], "first_activation_ms");
   EXPECT_NEAR(values[0], 5, 1e-9);
   // The farthest corner, 6 mm along the fibres and 1.8 mm across: sqrt(36 + 3.25 / r) mm at
-  // 900 mm/s after the 5 ms onset (the scheme's first-order error at 0.5 mm is a few %).
+  // 900 mm/s after the 5 ms onset (source factoring keeps the error at 0.5 mm well under 1%).
   const double last = 5 + std::sqrt(36 + 3.25 / 0.5) / 0.9;
-  EXPECT_NEAR(*std::max_element(act.begin(), act.end()), last, 0.05 * (last - 5));
+  EXPECT_NEAR(*std::max_element(act.begin(), act.end()), last, 0.01 * (last - 5));
   EXPECT_NEAR(rep[0] - act[0], values[4], 1e-4);  // APD
 }
 
