@@ -16,6 +16,10 @@ add_library(heart STATIC
   io/parameters.cpp
   io/vtk_files.cpp
   linalg/sparse_cholesky.cpp
+  mech/block_matrix.cpp
+  mech/material.cpp
+  mech/solid.cpp
+  mech/mechanics.cpp
   mesh/cavity.cpp
   mesh/heart_mesher.cpp
   mesh/heart_surfaces.cpp
@@ -44,7 +48,7 @@ target_include_directories(heart PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_link_libraries(heart PUBLIC
-  heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD
+  heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD SuiteSparse::UMFPACK
   ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
   yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt)
 vtk_module_autoinit(TARGETS heart MODULES ${VTK_LIBRARIES})

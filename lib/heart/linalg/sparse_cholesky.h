@@ -3,6 +3,7 @@
 // Eigen's CholmodSupport. The symbolic analysis is done once per sparsity pattern; numeric
 // factorisations are repeated on it.
 #include <Eigen/CholmodSupport>
+#include <Eigen/UmfPackSupport>
 #include <Eigen/Sparse>
 
 #include <string>
@@ -14,11 +15,30 @@ class SparseCholesky {
   void analyze(const Eigen::SparseMatrix<double>& A);
   // RuntimeError if A is not positive definite.
   void factorize(const Eigen::SparseMatrix<double>& A);
+  // false if A is not positive definite (the caller can fall back to another factorisation).
+  bool try_factorize(const Eigen::SparseMatrix<double>& A);
+  // Nonzeros of L and flops of one factorisation, from the symbolic analysis.
+  double factor_nonzeros() { return llt_.cholmod().lnz; }
+  double factor_flops() { return llt_.cholmod().fl; }
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
   bool analyzed() const { return analyzed_; }
 
  private:
   Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt_;
+  bool analyzed_ = false;
+};
+
+// Sparse LU with UMFPACK for non-symmetric systems (follower loads on open faces). The pattern
+// is analysed once; numeric factorisations are repeated on it.
+class SparseLU {
+ public:
+  void analyze(const Eigen::SparseMatrix<double>& A);
+  void factorize(const Eigen::SparseMatrix<double>& A);  // RuntimeError if singular
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  bool analyzed() const { return analyzed_; }
+
+ private:
+  Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu_;
   bool analyzed_ = false;
 };
 

@@ -1,0 +1,74 @@
+#pragma once
+// Hyperelastic materials for the tetrahedral solid, in the total Lagrangian setting.
+//
+// Stresses are second Piola-Kirchhoff S = 2 dW/dC; tangents CC = 4 d2W/dC2 = dS/dE. Symmetric
+// tensors are 6-vectors in the order (11, 22, 33, 12, 23, 13) with tensor components; a
+// tangent is the 6 x 6 matrix CC(v(IJ), v(KL)) = CC_IJKL, so dS = CC * dE_eng with the
+// engineering strain (dE11, dE22, dE33, 2 dE12, 2 dE23, 2 dE13).
+//
+// The passive laws are written in the isochoric C_bar = J^(-2/3) C (the energy splits into
+// W_bar(C_bar) + U(J)); the volumetric part U belongs to the solid's incompressibility
+// treatment (nodal or element Jacobians), not to the material.
+#include <Eigen/Core>
+
+namespace heart::mech {
+
+using Sym6 = Eigen::Matrix<double, 6, 1>;
+using Tangent6 = Eigen::Matrix<double, 6, 6>;
+
+Sym6 to_voigt(const Eigen::Matrix3d& A);
+Eigen::Matrix3d from_voigt(const Sym6& a);
+// Weights that turn a tensor-component 6-vector into an engineering one: A:B = a' diag(w) b.
+const Sym6& voigt_weights();
+
+// A law in the isochoric invariants: W_bar(C_bar) with S_bar = 2 dW_bar/dC_bar and
+// CC_bar = 4 d2W_bar/dC_bar2. `frame` has the fibre, sheet and normal directions as rows
+// (reference configuration). Returns +inf (and leaves the outputs) where the energy overflows,
+// so that a Newton line search can back off.
+class IsochoricLaw {
+ public:
+  virtual ~IsochoricLaw() = default;
+  virtual double evaluate(const Eigen::Matrix3d& Cbar, const Eigen::Matrix3d& frame,
+                          Eigen::Matrix3d* Sbar, Tangent6* CCbar) const = 0;
+  virtual bool needs_frame() const { return false; }
+};
+
+// Paper eq. 1: W = c1 (I1_bar - 3) + c2 (I2_bar - 3).
+class MooneyRivlin final : public IsochoricLaw {
+ public:
+  MooneyRivlin(double c1, double c2);
+  double evaluate(const Eigen::Matrix3d& Cbar, const Eigen::Matrix3d& frame, Eigen::Matrix3d* Sbar,
+                  Tangent6* CCbar) const override;
+
+ private:
+  double c1_, c2_;
+};
+
+// Guccione et al. 1991 (Land et al. 2015): W = C/2 (exp(Q) - 1), Q = bf E11^2 +
+// bt (E22^2 + E33^2 + 2 E23^2) + 2 bfs (E12^2 + E13^2), E = (C_bar - I)/2 in the fibre-sheet-
+// normal frame.
+class Guccione final : public IsochoricLaw {
+ public:
+  Guccione(double C, double bf, double bt, double bfs);
+  double evaluate(const Eigen::Matrix3d& Cbar, const Eigen::Matrix3d& frame, Eigen::Matrix3d* Sbar,
+                  Tangent6* CCbar) const override;
+  bool needs_frame() const override { return true; }
+
+ private:
+  double C_, b_[3][3];
+};
+
+// The isochoric part of W(C) = W_bar(J^(-2/3) C): S_iso and CC_iso from the law's S_bar and
+// CC_bar by the projection of Holzapfel (2000, eq. 6.168-6.170). Returns W_bar.
+double isochoric_response(const IsochoricLaw& law, const Eigen::Matrix3d& C,
+                          const Eigen::Matrix3d& frame, Sym6* S, Tangent6* CC);
+
+// Volumetric energy per reference volume, the paper's U(J) = K/2 (J - 1)^2.
+struct Volumetric {
+  double K;
+  double U(double J) const { return 0.5 * K * (J - 1) * (J - 1); }
+  double dU(double J) const { return K * (J - 1); }
+  double d2U(double) const { return K; }
+};
+
+}  // namespace heart::mech

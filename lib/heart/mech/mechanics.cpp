@@ -1,0 +1,220 @@
+#include "heart/mech/mechanics.h"
+
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "heart/core/error.h"
+
+namespace heart::mech {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& u) {
+  Eigen::Matrix3d m;
+  m << 0, -u.z(), u.y(), u.z(), 0, -u.x(), -u.y(), u.x(), 0;
+  return m;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+BlockMatrix make_matrix(const Solid& solid, const std::vector<char>& fixed,
+                        const std::vector<CavityLoad>& cavities,
+                        const std::vector<FaceLoad>& faces) {
+  BlockPattern pattern(solid.nodes());
+  solid.add_pattern(pattern);
+  for (const auto& c : cavities) {
+    for (const auto& t : c.cavity.triangles) pattern.couple_all(t.data(), 3);
+    // A ring's barycentre couples every node of the ring with every other one.
+    for (const auto& r : c.cavity.rings) pattern.couple_all(r.data(), static_cast<int>(r.size()));
+  }
+  for (const auto& f : faces)
+    for (const auto& t : f.triangles) pattern.couple_all(t.data(), 3);
+  return BlockMatrix(std::move(pattern), fixed);
+}
+
+}  // namespace
+
+Mechanics::Mechanics(const Solid& solid, Constraints constraints,
+                     std::vector<CavityLoad> cavities, std::vector<FaceLoad> faces)
+    : solid_(solid),
+      constraints_(std::move(constraints)),
+      cavities_(std::move(cavities)),
+      faces_(std::move(faces)),
+      K_(make_matrix(solid, constraints_.fixed, cavities_, faces_)) {
+  if (constraints_.springs.nodes.size() != constraints_.springs.stiffness.size())
+    fail_runtime("springs: {} nodes, {} stiffnesses", constraints_.springs.nodes.size(),
+                 constraints_.springs.stiffness.size());
+}
+
+double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, bool tangent) {
+  const int nn = solid_.nodes();
+  if (R) R->setZero(3 * nn);
+  if (tangent) K_.set_zero();
+  double energy = solid_.evaluate(x, R, tangent ? &K_ : nullptr);
+  if (!std::isfinite(energy)) return kInf;
+  for (const auto& c : cavities_) {
+    const double p = lambda * c.pressure;
+    if (p == 0) continue;
+    energy -= p * cavity_volume(c.cavity, x);
+    if (R) *R -= p * cavity_volume_gradient(c.cavity, x);
+    if (tangent) {
+      const Eigen::SparseMatrix<double> H = cavity_volume_hessian(c.cavity, x);
+      for (int k = 0; k < H.outerSize(); ++k)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
+          const int row = static_cast<int>(it.row()), col = static_cast<int>(it.col());
+          Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
+          B(row % 3, col % 3) = -p * it.value();
+          K_.add(row / 3, col / 3, B);
+        }
+    }
+  }
+  for (const auto& f : faces_) {
+    const double p = lambda * f.pressure;
+    if (p == 0) continue;
+    for (const auto& t : f.triangles) {
+      const Eigen::Vector3d x0 = x.col(t[0]), x1 = x.col(t[1]), x2 = x.col(t[2]);
+      const Eigen::Vector3d A = 0.5 * (x1 - x0).cross(x2 - x0);
+      // External force -p A / 3 on each node, so R gains +p A / 3; dA/dx_0 = [x2 - x1]x / 2
+      // and cyclically.
+      if (R)
+        for (int a : t) R->segment<3>(3 * a) += p / 3 * A;
+      if (tangent) {
+        const Eigen::Matrix3d dA[3] = {0.5 * cross_matrix(x2 - x1), 0.5 * cross_matrix(x0 - x2),
+                                       0.5 * cross_matrix(x1 - x0)};
+        for (int a : t)
+          for (int b = 0; b < 3; ++b) K_.add(a, t[b], p / 3 * dA[b]);
+      }
+    }
+  }
+  const auto& s = constraints_.springs;
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    const int n = s.nodes[i];
+    const Eigen::Vector3d d = x.col(n) - solid_.mesh().points.col(n);
+    energy += 0.5 * s.stiffness[i] * d.squaredNorm();
+    if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
+    if (tangent) K_.add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
+  }
+  return energy;
+}
+
+Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto& A = problem_.matrix().matrix();
+  ++report.factorisations;
+  Eigen::VectorXd dx;
+  if (problem_.symmetric() && cholesky_.try_factorize(A)) {
+    dx = cholesky_.solve(rhs);
+  } else {
+    // Non-symmetric (open-face follower loads) or indefinite: LU.
+    if (problem_.symmetric()) spdlog::debug("tangent not positive definite: LU instead");
+    lu_.factorize(A);
+    dx = lu_.solve(rhs);
+  }
+  report.solve_seconds += seconds_since(start);
+  return dx;
+}
+
+NewtonReport StaticSolver::newton(Points& x, double lambda) {
+  NewtonReport report;
+  BlockMatrix& K = problem_.matrix();
+  Eigen::VectorXd Rfull;
+  auto start = std::chrono::steady_clock::now();
+  double energy = problem_.evaluate(x, lambda, &Rfull, true);
+  report.assembly_seconds += seconds_since(start);
+  if (!std::isfinite(energy)) return report;
+  Eigen::VectorXd R = K.restrict(Rfull);
+  const double r0 = R.norm();
+  double e0 = 0, last_energy_norm = kInf;
+  Points trial = x;
+  for (int it = 0;; ++it) {
+    const double r = R.norm();
+    report.residuals.push_back(r);
+    const bool small = r <= options_.residual_tolerance * r0 || r <= options_.absolute_tolerance;
+    if (small && (it == 0 || last_energy_norm <= options_.energy_tolerance * e0)) {
+      report.converged = true;
+      report.iterations = it;
+      break;
+    }
+    if (it == options_.max_iterations) {
+      report.iterations = it;
+      break;
+    }
+    const Eigen::VectorXd dx = K.extend(linear_solve(-R, report));
+    const double slope = -R.dot(K.restrict(dx));  // dx . R < 0 for a descent direction
+    last_energy_norm = std::abs(slope);
+    if (it == 0) e0 = last_energy_norm;
+    // Backtracking: accept a finite state whose residual or (conservative problems) energy
+    // decreases; halve the step otherwise.
+    double alpha = 1, trial_energy = kInf;
+    Eigen::VectorXd trial_R;
+    bool accepted = false;
+    for (int cut = 0; cut <= 10 && !accepted; ++cut, alpha *= 0.5) {
+      for (int n = 0; n < x.cols(); ++n) trial.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
+      start = std::chrono::steady_clock::now();
+      trial_energy = problem_.evaluate(trial, lambda, &Rfull, false);
+      report.assembly_seconds += seconds_since(start);
+      if (!std::isfinite(trial_energy)) continue;
+      trial_R = K.restrict(Rfull);
+      const bool energy_down =
+          problem_.symmetric() && trial_energy <= energy + 1e-4 * alpha * slope + 1e-14 * std::abs(energy);
+      accepted = trial_R.norm() < (1 - 1e-4 * alpha) * r || energy_down || r <= 10 * options_.absolute_tolerance;
+    }
+    if (!accepted) {
+      report.iterations = it + 1;
+      break;
+    }
+    x = trial;
+    energy = trial_energy;
+    start = std::chrono::steady_clock::now();
+    problem_.evaluate(x, lambda, &Rfull, true);
+    report.assembly_seconds += seconds_since(start);
+    R = K.restrict(Rfull);
+  }
+  total_iterations_ += report.iterations;
+  total_factorisations_ += report.factorisations;
+  assembly_seconds_ += report.assembly_seconds;
+  solve_seconds_ += report.solve_seconds;
+  return report;
+}
+
+void StaticSolver::solve(
+    Points& x, int steps,
+    const std::function<void(double, const Points&, const NewtonReport&)>& on_step) {
+  if (steps < 1) fail_input("load steps must be at least 1, not {}", steps);
+  double lambda = 0, step = 1.0 / steps;
+  int cuts = 0;
+  while (lambda < 1 - 1e-12) {
+    const double target = std::min(1.0, lambda + step);
+    Points trial = x;
+    const NewtonReport report = newton(trial, target);
+    if (!report.converged) {
+      if (++cuts > options_.max_step_cuts) {
+        std::string history;
+        for (double r : report.residuals) history += fmt::format(" {:.3e}", r);
+        fail_runtime(
+            "Newton did not converge at load factor {:.6g} (step {:.3g} after {} cuts); residual "
+            "history (N):{}",
+            target, step, cuts - 1, history);
+      }
+      step *= 0.5;
+      spdlog::debug("load factor {:.6g}: no convergence, step cut to {:.3g}", target, step);
+      continue;
+    }
+    x = trial;
+    lambda = target;
+    spdlog::debug("load factor {:.6g}: {} iterations, residual {:.3e} N", lambda,
+                  report.iterations, report.residuals.back());
+    if (on_step) on_step(lambda, x, report);
+    if (cuts > 0 && report.iterations < 6) step = std::min(1.0 / steps, 2 * step);
+  }
+}
+
+}  // namespace heart::mech

@@ -1,0 +1,112 @@
+#pragma once
+// A static mechanics problem: the solid, its loads and its constraints, solved by Newton's
+// method with a line search and load stepping.
+//
+// Loads, scaled by the load factor lambda in [0, 1]:
+//  - cavity pressure p on a closed cavity (paper, Appendix B): the energy -p V(x), with V, its
+//    gradient G and Hessian from heart/mesh/cavity.h (rings closed by their barycentres). It is
+//    conservative, so the tangent stays symmetric.
+//  - follower pressure on an open face: nodal forces -p A / 3 per triangle with the deformed
+//    area vector A (outward normal). Not conservative: the tangent is not symmetric and the
+//    system is solved by LU (UMFPACK) rather than Cholesky (CHOLMOD).
+// Constraints: fixed degrees of freedom (held at their reference positions), and springs that
+// pull nodes to their reference positions (k per node, N/m).
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "heart/linalg/sparse_cholesky.h"
+#include "heart/mech/solid.h"
+#include "heart/mesh/cavity.h"
+
+namespace heart::mech {
+
+struct CavityLoad {
+  Cavity cavity;
+  double pressure = 0;  // Pa at lambda = 1
+};
+
+struct FaceLoad {
+  std::vector<Triangle> triangles;  // outward normals
+  double pressure = 0;              // Pa at lambda = 1
+};
+
+struct NodeSprings {
+  std::vector<int> nodes;
+  std::vector<double> stiffness;  // N/m per node
+};
+
+struct Constraints {
+  std::vector<char> fixed;  // per degree of freedom 3 n + i
+  NodeSprings springs;
+};
+
+struct NewtonOptions {
+  double residual_tolerance = 1e-9;  // |R| <= tol |R_0| (R_0: the step's first residual)
+  double energy_tolerance = 1e-18;   // |dx . R| <= tol |dx_0 . R_0|
+  double absolute_tolerance = 1e-14; // N: a residual this small has converged
+  int max_iterations = 25;
+  int max_step_cuts = 8;
+};
+
+struct NewtonReport {
+  bool converged = false;
+  int iterations = 0;
+  int factorisations = 0;
+  std::vector<double> residuals;  // |R| per iteration (N)
+  double assembly_seconds = 0, solve_seconds = 0;
+};
+
+class Mechanics {
+ public:
+  Mechanics(const Solid& solid, Constraints constraints, std::vector<CavityLoad> cavities,
+            std::vector<FaceLoad> faces);
+
+  // Total potential energy (the face loads, not conservative, are left out) at lambda, with the
+  // residual R = dPi/dx - f_face (3N) and the tangent on request. +inf if an element inverts.
+  double evaluate(const Points& x, double lambda, Eigen::VectorXd* residual, bool tangent);
+  BlockMatrix& matrix() { return K_; }
+  bool symmetric() const { return faces_.empty(); }
+  const Solid& solid() const { return solid_; }
+  const std::vector<CavityLoad>& cavities() const { return cavities_; }
+
+ private:
+  const Solid& solid_;
+  Constraints constraints_;
+  std::vector<CavityLoad> cavities_;
+  std::vector<FaceLoad> faces_;
+  BlockMatrix K_;
+};
+
+// Newton's method and load stepping on a Mechanics problem.
+class StaticSolver {
+ public:
+  StaticSolver(Mechanics& problem, NewtonOptions options) : problem_(problem), options_(options) {}
+
+  // Newton at a fixed load factor from x (updated in place when it converges).
+  NewtonReport newton(Points& x, double lambda);
+
+  // From lambda = 0 to 1 in `steps` equal steps, halving a step that fails (up to
+  // max_step_cuts times) and growing back after successes. on_step runs after each converged
+  // step. RuntimeError with the residual history if a step cannot be made to converge.
+  void solve(Points& x, int steps,
+             const std::function<void(double lambda, const Points& x, const NewtonReport&)>& on_step);
+
+  int total_iterations() const { return total_iterations_; }
+  int total_factorisations() const { return total_factorisations_; }
+  double assembly_seconds() const { return assembly_seconds_; }
+  double solve_seconds() const { return solve_seconds_; }
+  double factor_nonzeros() { return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0; }
+
+ private:
+  Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report);
+
+  Mechanics& problem_;
+  NewtonOptions options_;
+  SparseCholesky cholesky_;
+  SparseLU lu_;
+  int total_iterations_ = 0, total_factorisations_ = 0;
+  double assembly_seconds_ = 0, solve_seconds_ = 0;
+};
+
+}  // namespace heart::mech

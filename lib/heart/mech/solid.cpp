@@ -1,0 +1,231 @@
+#include "heart/mech/solid.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "heart/core/error.h"
+#include "heart/mesh/tet_mesh_ops.h"
+
+namespace heart::mech {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr int kI[6] = {0, 1, 2, 0, 1, 0}, kJ[6] = {0, 1, 2, 1, 2, 2};
+
+Eigen::Matrix<double, 3, 4> cell_positions(const Points& x, const Tetrahedron& t) {
+  Eigen::Matrix<double, 3, 4> X;
+  for (int a = 0; a < 4; ++a) X.col(a) = x.col(t[a]);
+  return X;
+}
+
+}  // namespace
+
+Solid::Solid(const TetMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
+             std::vector<Eigen::Matrix3d> frames, const SolidOptions& options)
+    : mesh_(mesh), law_(std::move(law)), frames_(std::move(frames)), options_(options) {
+  const std::size_t nc = mesh.tets.size();
+  const int nn = nodes();
+  if (!(options.bulk_modulus > 0)) fail_input("the bulk modulus K must be positive");
+  if (law_->needs_frame() && frames_.size() != nc)
+    fail_input("the material needs a fibre frame per cell ({} cells, {} frames)", nc,
+               frames_.size());
+  grad_.resize(nc);
+  volume_.resize(nc);
+  node_volume_.assign(nn, 0.0);
+  active_.assign(nc, 0.0);
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto X = cell_positions(mesh.points, mesh.tets[c]);
+    Eigen::Matrix3d D;
+    for (int k = 0; k < 3; ++k) D.col(k) = X.col(k + 1) - X.col(0);
+    const double V = D.determinant() / 6;
+    if (!(V > 0)) fail_input("cell {} is inverted or degenerate (volume {} m^3)", c, V);
+    const Eigen::Matrix3d Di = D.inverse();  // rows: gradients of N_1..N_3
+    grad_[c].bottomRows<3>() = Di;
+    grad_[c].row(0) = -Di.colwise().sum();
+    volume_[c] = V;
+    for (int a : mesh.tets[c]) node_volume_[a] += V / 4;
+  }
+  // Node -> cells, and each node's patch.
+  cell_ptr_.assign(nn + 1, 0);
+  for (const auto& t : mesh.tets)
+    for (int a : t) ++cell_ptr_[a + 1];
+  for (int n = 0; n < nn; ++n) cell_ptr_[n + 1] += cell_ptr_[n];
+  cells_.resize(cell_ptr_[nn]);
+  std::vector<int> fill(cell_ptr_.begin(), cell_ptr_.end() - 1);
+  for (std::size_t c = 0; c < nc; ++c)
+    for (int a : mesh.tets[c]) cells_[fill[a]++] = static_cast<int>(c);
+  patch_ptr_.assign(1, 0);
+  cell_slots_.resize(4 * cells_.size());
+  for (int n = 0; n < nn; ++n) {
+    std::vector<int> p;
+    for (int k = cell_ptr_[n]; k < cell_ptr_[n + 1]; ++k)
+      for (int a : mesh.tets[cells_[k]]) p.push_back(a);
+    std::sort(p.begin(), p.end());
+    p.erase(std::unique(p.begin(), p.end()), p.end());
+    for (int k = cell_ptr_[n]; k < cell_ptr_[n + 1]; ++k)
+      for (int i = 0; i < 4; ++i)
+        cell_slots_[4 * k + i] = static_cast<int>(
+            std::lower_bound(p.begin(), p.end(), mesh.tets[cells_[k]][i]) - p.begin());
+    patch_.insert(patch_.end(), p.begin(), p.end());
+    patch_ptr_.push_back(static_cast<int>(patch_.size()));
+  }
+}
+
+void Solid::set_active_tension(std::vector<double> Ta) {
+  if (Ta.size() != mesh_.tets.size())
+    fail_input("active tension: {} values for {} cells", Ta.size(), mesh_.tets.size());
+  if (frames_.size() != mesh_.tets.size()) fail_input("an active tension needs the cell fibres");
+  active_ = std::move(Ta);
+}
+
+double Solid::reference_volume() const {
+  double v = 0;
+  for (double V : volume_) v += V;
+  return v;
+}
+
+void Solid::add_pattern(BlockPattern& pattern) const {
+  for (const auto& t : mesh_.tets) pattern.couple_all(t.data(), 4);
+  if (options_.volume == VolumeTreatment::nodal)
+    for (int n = 0; n < nodes(); ++n)
+      pattern.couple_all(&patch_[patch_ptr_[n]], patch_ptr_[n + 1] - patch_ptr_[n]);
+}
+
+void Solid::cache_blocks(const BlockMatrix& K) const {
+  if (cached_for_ == K.pattern_id()) return;
+  element_blocks_.resize(16 * mesh_.tets.size());
+  for (std::size_t c = 0; c < mesh_.tets.size(); ++c)
+    for (int a = 0; a < 4; ++a)
+      for (int b = 0; b < 4; ++b)
+        element_blocks_[16 * c + 4 * a + b] = K.block(mesh_.tets[c][a], mesh_.tets[c][b]);
+  patch_blocks_.clear();
+  if (options_.volume == VolumeTreatment::nodal)
+    for (int n = 0; n < nodes(); ++n)
+      for (int i = patch_ptr_[n]; i < patch_ptr_[n + 1]; ++i)
+        for (int j = patch_ptr_[n]; j < patch_ptr_[n + 1]; ++j)
+          patch_blocks_.push_back(K.block(patch_[i], patch_[j]));
+  cached_for_ = K.pattern_id();
+}
+
+double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) const {
+  const std::size_t nc = mesh_.tets.size();
+  const int nn = nodes();
+  if (K) cache_blocks(*K);
+  const bool nodal = options_.volume == VolumeTreatment::nodal;
+  const Volumetric vol{options_.bulk_modulus};
+  const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
+  // Current volumes and their gradients d_a = dv_e/dx_a = v_e F^-T g_a.
+  std::vector<Eigen::Matrix<double, 3, 4>> dv(nc);
+  std::vector<double> v(nc), vn(nodal ? nn : 0, 0.0);
+  std::vector<Eigen::Matrix3d> Finv(nc);
+  double energy = 0;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto X = cell_positions(x, mesh_.tets[c]);
+    const Eigen::Matrix3d F = X * grad_[c];
+    const double J = F.determinant();
+    if (!(J > 0)) return kInf;
+    Finv[c] = F.inverse();
+    v[c] = J * volume_[c];
+    dv[c] = v[c] * Finv[c].transpose() * grad_[c].transpose();
+    if (nodal)
+      for (int a : mesh_.tets[c]) vn[a] += v[c] / 4;
+    // Isochoric passive part and active stress.
+    const Eigen::Matrix3d C = F.transpose() * F;
+    static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
+    const Eigen::Matrix3d& R = frames_.empty() ? kNoFrame : frames_[c];
+    Sym6 S;
+    Tangent6 CC;
+    const double W = isochoric_response(*law_, C, R, &S, K ? &CC : nullptr);
+    if (!std::isfinite(W)) return kInf;
+    double We = W;
+    if (active_[c] != 0) {
+      const Eigen::Vector3d f0 = R.row(0).transpose();
+      We += 0.5 * active_[c] * (f0.dot(C * f0) - 1);
+      S += active_[c] * to_voigt(f0 * f0.transpose());
+    }
+    if (!nodal) {
+      We += vol.U(J);
+    }
+    energy += volume_[c] * We;
+    if (!force && !K) continue;
+    // B (6 x 12): dE_eng = B dx.
+    const Eigen::Matrix<double, 4, 3>& g = grad_[c];
+    Eigen::Matrix<double, 6, 12> B;
+    for (int a = 0; a < 4; ++a)
+      for (int m = 0; m < 6; ++m) {
+        const int I = kI[m], Jm = kJ[m];
+        const Eigen::Vector3d row = (I == Jm) ? Eigen::Vector3d(g(a, I) * F.col(I))
+                                              : Eigen::Vector3d(g(a, Jm) * F.col(I) + g(a, I) * F.col(Jm));
+        B.block<1, 3>(m, 3 * a) = row.transpose();
+      }
+    const double V0 = volume_[c];
+    if (force) {
+      const Eigen::Matrix<double, 12, 1> fe = V0 * B.transpose() * S;
+      for (int a = 0; a < 4; ++a) force->segment<3>(3 * mesh_.tets[c][a]) += fe.segment<3>(3 * a);
+      if (!nodal)
+        for (int a = 0; a < 4; ++a)
+          force->segment<3>(3 * mesh_.tets[c][a]) += vol.dU(J) * dv[c].col(a);
+    }
+    if (K) {
+      Eigen::Matrix<double, 12, 12> Ke = V0 * B.transpose() * CC * B;
+      const Eigen::Matrix3d Sm = from_voigt(S);
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+          Ke.block<3, 3>(3 * a, 3 * b) +=
+              V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3;
+          if (!nodal) {
+            // U'' / V0 d_a d_b' + U' v (a_a a_b' - a_b a_a'), a_a = F^-T g_a.
+            const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];
+            Ke.block<3, 3>(3 * a, 3 * b) += vol.d2U(J) / V0 * dv[c].col(a) * dv[c].col(b).transpose() +
+                                            vol.dU(J) * v[c] * (aa * ab.transpose() - ab * aa.transpose());
+          }
+        }
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b)
+          K->add(element_blocks_[16 * c + 4 * a + b], Ke.block<3, 3>(3 * a, 3 * b));
+    }
+  }
+  if (!nodal) return energy;
+  // Nodal volumetric energy sum_n V_n U(J_n).
+  std::vector<double> dU(nn);
+  for (int n = 0; n < nn; ++n) {
+    const double Jn = vn[n] / node_volume_[n];
+    energy += node_volume_[n] * vol.U(Jn);
+    dU[n] = vol.dU(Jn);
+  }
+  if (!force && !K) return energy;
+  for (std::size_t c = 0; c < nc; ++c) {
+    const auto& t = mesh_.tets[c];
+    const double w = 0.25 * (dU[t[0]] + dU[t[1]] + dU[t[2]] + dU[t[3]]);
+    if (force)
+      for (int a = 0; a < 4; ++a) force->segment<3>(3 * t[a]) += w * dv[c].col(a);
+    if (K)
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) {
+          if (a == b) continue;
+          const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];
+          K->add(element_blocks_[16 * c + 4 * a + b],
+                 w * v[c] * (aa * ab.transpose() - ab * aa.transpose()));
+        }
+  }
+  if (K) {
+    // sum_n U''(J_n) / V_n (dv_n/dx)(dv_n/dx)' over each node's patch.
+    std::vector<Eigen::Vector3d> gn;
+    std::size_t pb = 0;
+    for (int n = 0; n < nn; ++n) {
+      const int size = patch_ptr_[n + 1] - patch_ptr_[n];
+      gn.assign(size, Eigen::Vector3d::Zero());
+      for (int k = cell_ptr_[n]; k < cell_ptr_[n + 1]; ++k)
+        for (int i = 0; i < 4; ++i) gn[cell_slots_[4 * k + i]] += 0.25 * dv[cells_[k]].col(i);
+      const double s = vol.d2U(vn[n] / node_volume_[n]) / node_volume_[n];
+      for (int i = 0; i < size; ++i)
+        for (int j = 0; j < size; ++j) K->add(patch_blocks_[pb++], s * gn[i] * gn[j].transpose());
+    }
+  }
+  return energy;
+}
+
+}  // namespace heart::mech

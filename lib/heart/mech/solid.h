@@ -1,0 +1,69 @@
+#pragma once
+// The hyperelastic solid on linear tetrahedra (total Lagrangian): the passive isochoric law per
+// element, an active fibre stress, and the volumetric energy U(J) in one of two treatments:
+//
+//  - nodal (the default): the average-nodal-pressure tetrahedron of Bonet and Burton 1998.
+//    Node n has the volumes V_n = sum_e V_e / 4 (reference) and v_n = sum_e v_e / 4 (current),
+//    J_n = v_n / V_n, and the volumetric energy is sum_n V_n U(J_n). One volume constraint per
+//    node instead of per element: linear tetrahedra do not lock. The tangent couples each
+//    node's whole patch (2-ring neighbourhoods), which adds fill.
+//  - element: plain P1 with sum_e V_e U(J_e), as in the paper; locks for large K, and is kept
+//    so that the paper's behaviour can be reproduced.
+//
+// Active stress: S_a = T_a f0 (x) f0 (second Piola-Kirchhoff, energy T_a/2 (I4f - 1), as
+// FEniCS pulse writes it for the Land et al. 2015 benchmark), with T_a per cell.
+#include <Eigen/Core>
+
+#include <memory>
+#include <vector>
+
+#include "heart/mech/block_matrix.h"
+#include "heart/mech/material.h"
+#include "heart/mesh/mesh.h"
+
+namespace heart::mech {
+
+enum class VolumeTreatment { nodal, element };
+
+struct SolidOptions {
+  VolumeTreatment volume = VolumeTreatment::nodal;
+  double bulk_modulus = 0;  // K of U(J) = K/2 (J - 1)^2, Pa
+};
+
+class Solid {
+ public:
+  // frames: per cell, rows fibre, sheet, normal (needed by laws with needs_frame() and for the
+  // active stress). InputError for an inverted or degenerate element.
+  Solid(const TetMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
+        std::vector<Eigen::Matrix3d> frames, const SolidOptions& options);
+
+  const TetMesh& mesh() const { return mesh_; }
+  int nodes() const { return static_cast<int>(mesh_.points.cols()); }
+  void add_pattern(BlockPattern& pattern) const;
+
+  // Energy of the deformed positions x (3 x N); +inf if an element inverts or the law overflows.
+  // With force and/or K: adds dPi/dx (3N) and d2Pi/dx2 (on a pattern that add_pattern made).
+  double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) const;
+
+  void set_active_tension(std::vector<double> Ta);  // per cell, Pa
+  double reference_volume() const;
+
+ private:
+  const TetMesh& mesh_;
+  std::shared_ptr<const IsochoricLaw> law_;
+  std::vector<Eigen::Matrix3d> frames_;
+  SolidOptions options_;
+  std::vector<Eigen::Matrix<double, 4, 3>> grad_;  // rows: reference gradients of N_a
+  std::vector<double> volume_;                     // V_e
+  std::vector<double> node_volume_;                // V_n
+  std::vector<double> active_;                     // T_a per cell
+  // Per node, the patch of nodes of its cells (sorted), and per cell around it the patch slots
+  // of the cell's four nodes.
+  std::vector<int> patch_ptr_, patch_;
+  std::vector<int> cell_ptr_, cells_, cell_slots_;
+  mutable std::vector<int> element_blocks_, patch_blocks_;  // cached for the last matrix seen
+  mutable std::uint64_t cached_for_ = 0;  // BlockMatrix::pattern_id of the cache
+  void cache_blocks(const BlockMatrix& K) const;
+};
+
+}  // namespace heart::mech

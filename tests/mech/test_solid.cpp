@@ -1,0 +1,130 @@
+// The solid's energy, forces and tangent against finite differences, for both volume
+// treatments, with the active stress and cavity and face pressures.
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+
+#include <memory>
+#include <random>
+
+#include "heart/core/units.h"
+#include "heart/mech/mechanics.h"
+#include "heart/mech/solid.h"
+#include "heart/mesh/surface_repair.h"
+#include "heart/phantom/benchmarks.h"
+
+using namespace heart;
+using namespace heart::mech;
+
+namespace {
+
+Points perturbed(const Points& X, double amplitude, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  Points x = X;
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] += u(rng);
+  // A mild global stretch too.
+  x.row(0) *= 1.05;
+  return x;
+}
+
+std::vector<Eigen::Matrix3d> frames(const TetMesh& m) {
+  std::vector<Eigen::Matrix3d> f(m.tets.size());
+  for (std::size_t c = 0; c < f.size(); ++c)
+    f[c] = Eigen::AngleAxisd(0.3 + 0.01 * c, Eigen::Vector3d(1, 1, 0).normalized())
+               .toRotationMatrix()
+               .transpose();
+  return f;
+}
+
+Eigen::MatrixXd dense(const BlockMatrix& K) { return Eigen::MatrixXd(K.matrix()); }
+
+void check(Mechanics& problem, const Points& x, double lambda) {
+  BlockMatrix& K = problem.matrix();
+  Eigen::VectorXd R;
+  problem.evaluate(x, lambda, &R, true);
+  const Eigen::MatrixXd A = dense(K);
+  const double h = 1e-9;  // m
+  double force_err = 0, force_scale = 0, tangent_err = 0, tangent_scale = A.norm();
+  for (Eigen::Index d = 0; d < x.size(); ++d) {
+    const int f = K.free_index(static_cast<int>(d));
+    if (f < 0) continue;
+    Points xp = x, xm = x;
+    xp.data()[d] += h;
+    xm.data()[d] -= h;
+    Eigen::VectorXd Rp, Rm;
+    const double Ep = problem.evaluate(xp, lambda, &Rp, false);
+    const double Em = problem.evaluate(xm, lambda, &Rm, false);
+    if (problem.symmetric()) {
+      force_err = std::max(force_err, std::abs((Ep - Em) / (2 * h) - R[d]));
+      force_scale = std::max(force_scale, std::abs(R[d]));
+    }
+    const Eigen::VectorXd col = K.restrict((Rp - Rm) / (2 * h));
+    tangent_err = std::max(tangent_err, (col - A.col(f)).cwiseAbs().maxCoeff());
+  }
+  if (problem.symmetric()) {
+    EXPECT_LT(force_err, 1e-5 * force_scale);
+    EXPECT_LT((A - A.transpose()).norm(), 1e-10 * tangent_scale);
+  }
+  EXPECT_LT(tangent_err, 1e-5 * A.cwiseAbs().maxCoeff());
+}
+
+struct Fixture {
+  phantom::TaggedMesh land = phantom::land_ellipsoid(1);
+  Constraints constraints;
+  Fixture() {
+    constraints.fixed.assign(3 * land.mesh.points.cols(), 0);
+    // Hold three nodes of the base so that the tangent is regular.
+    for (int d = 0; d < 9; ++d) constraints.fixed[d] = 1;
+  }
+};
+
+}  // namespace
+
+TEST(Solid, ForcesAndTangentMatchFiniteDifferences) {
+  for (VolumeTreatment v : {VolumeTreatment::nodal, VolumeTreatment::element}) {
+    Fixture fx;
+    const auto& m = fx.land.mesh;
+    const Solid solid(m, std::make_shared<Guccione>(2e3, 8, 2, 4), frames(m), {v, 2e5});
+    Mechanics problem(solid, fx.constraints, {}, {});
+    check(problem, perturbed(m.points, 2e-4, 3), 1.0);
+  }
+}
+
+TEST(Solid, ActiveStressMooneyRivlinAndSprings) {
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m), {VolumeTreatment::nodal, 1e6});
+  solid.set_active_tension(std::vector<double>(m.tets.size(), 60e3));
+  fx.constraints.springs.nodes = {20, 30, 40};
+  fx.constraints.springs.stiffness = {10, 20, 30};
+  Mechanics problem(solid, fx.constraints, {}, {});
+  check(problem, perturbed(m.points, 2e-4, 5), 1.0);
+}
+
+TEST(Solid, CavityAndFacePressureTangents) {
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  const Solid solid(m, std::make_shared<Guccione>(10e3, 1, 1, 1), frames(m),
+                    {VolumeTreatment::nodal, 1e6});
+  std::vector<Triangle> endo, epi;
+  const auto& tag = fx.land.surfaces.cell_data.at("tag").values;
+  const auto& id = fx.land.surfaces.point_data.at("mesh_point_id").values;
+  for (std::size_t f = 0; f < fx.land.surfaces.triangles.size(); ++f) {
+    Triangle t;
+    for (int k = 0; k < 3; ++k) t[k] = static_cast<int>(id[fx.land.surfaces.triangles[f][k]]);
+    if (tag[f] == 1) endo.push_back(t);
+    if (tag[f] == 3) epi.push_back(t);
+  }
+  // The endocardium as a cavity (conservative, symmetric), the epicardium as an open face.
+  CavityLoad cavity{repair_surface(m.points, endo, 0, "endo").cavity, 5e3};
+  {
+    Mechanics problem(solid, fx.constraints, {cavity}, {});
+    check(problem, perturbed(m.points, 2e-4, 7), 0.7);
+  }
+  {
+    Mechanics problem(solid, fx.constraints, {}, {FaceLoad{epi, 3e3}});
+    EXPECT_FALSE(problem.symmetric());
+    check(problem, perturbed(m.points, 2e-4, 9), 0.7);
+  }
+}
