@@ -45,18 +45,21 @@ int main(int argc, char** argv) {
       "RV wrapping the LV, a basal cap pierced by four valve channels. Its exact cavity volumes\n"
       "(valve channels included) go to stderr and, with --volumes, to a CSV.\n"
       "--land-ellipsoid: the Land et al. 2015 truncated ellipsoid as mesh.vtu + surfaces.vtp.\n"
+      "--land-beam H: the Land et al. 2015 beam at spacing H mm, mesh.vtu + surfaces.vtp.\n"
       "--slab LxWxH: a box of tetrahedra with a uniform fibre (for Eikonal checks).\n"
       "--beating DIR: a two-chamber heart beating by an analytic affine motion (cavity volumes\n"
       "known exactly), as the inputs heart-volumes takes.",
       "  heart-phantom -o phantom.mha --voxel 1\n"
       "  heart-phantom -o cine.nii.gz --voxel 1.5,1.5,8 --rotate 20 --volumes volumes.csv\n"
       "  heart-phantom --land-ellipsoid --resolution 2 -o land.vtu --surfaces land_surfaces.vtp\n"
+      "  heart-phantom --land-beam 0.25 -o beam.vtu --surfaces beam_surfaces.vtp\n"
       "  heart-phantom --slab 20x7x3 --spacing 0.5 --fibre 1,0,0 -o slab.vtu\n"
       "  heart-phantom --beating sample/ --frames 30 --period 0.93");
   auto& app = tool.app();
   std::string output, surfaces, beating, slab, voxel = "1", labels_text, volumes_path;
   std::string fibre = "1,0,0";
   bool land = false;
+  double beam_spacing_mm = 0;
   int resolution = 1;
   double spacing_mm = 0.5, scale = 1, rotate_deg = 0;
   heart::phantom::BeatingSampleOptions o;
@@ -69,6 +72,9 @@ int main(int argc, char** argv) {
   app.add_option("--labels", labels_text, "Label values, e.g. myo=1,lv=2,rv=3");
   app.add_option("--volumes", volumes_path, "CSV of the exact cavity and wall volumes");
   app.add_flag("--land-ellipsoid", land, "Write the Land 2015 truncated ellipsoid mesh");
+  app.add_option("--land-beam", beam_spacing_mm,
+                 "Write the Land 2015 beam (10 x 1 x 1 mm) at this spacing in mm, with surfaces "
+                 "tagged 1 (clamped x = 0), 2 (pressurised z = 0), 3 (the rest)");
   app.add_option("--resolution", resolution, "Land ellipsoid: N layers through the wall")
       ->capture_default_str();
   app.add_option("--surfaces", surfaces, "Land ellipsoid: surfaces.vtp to write");
@@ -85,8 +91,9 @@ int main(int argc, char** argv) {
 
   return tool.run(argc, argv, [&] {
     using namespace heart;
-    const int modes = !beating.empty() + land + !slab.empty();
-    if (modes > 1) fail_input("choose one of --beating, --land-ellipsoid, --slab");
+    const bool beam = beam_spacing_mm != 0;
+    const int modes = !beating.empty() + land + !slab.empty() + beam;
+    if (modes > 1) fail_input("choose one of --beating, --land-ellipsoid, --land-beam, --slab");
     if (!beating.empty()) {
       o.field_spacing = field_spacing_mm * units::mm;
       phantom::write_beating_sample(beating, o);
@@ -94,12 +101,14 @@ int main(int argc, char** argv) {
     }
     if (output.empty()) fail_input("-o/--output is required");
     cli::OutputFiles out;
-    if (land) {
-      if (surfaces.empty()) fail_input("--land-ellipsoid needs --surfaces");
-      const auto m = phantom::land_ellipsoid(resolution);
+    if (land || beam) {
+      if (surfaces.empty()) fail_input("--land-ellipsoid and --land-beam need --surfaces");
+      const auto m = land ? phantom::land_ellipsoid(resolution)
+                          : phantom::land_beam(beam_spacing_mm * units::mm);
       io::write_tet_mesh(out.add(output), m.mesh);
       io::write_surface(out.add(surfaces), m.surfaces);
-      spdlog::info("Land 2015 ellipsoid: {} tetrahedra, {} points", m.mesh.tets.size(),
+      spdlog::info("Land 2015 {}: {} tetrahedra, {} points", land ? "ellipsoid" : "beam",
+                   m.mesh.tets.size(),
                    m.mesh.points.cols());
     } else if (!slab.empty()) {
       const Eigen::Vector3d size = parse_triplet(slab, 'x', "--slab") * units::mm;

@@ -19,6 +19,7 @@ add_library(heart STATIC
   mech/block_matrix.cpp
   mech/material.cpp
   mech/solid.cpp
+  mech/static_problem.cpp
   mech/mechanics.cpp
   mesh/cavity.cpp
   mesh/heart_mesher.cpp

@@ -117,13 +117,13 @@ TEST(Solid, CavityAndFacePressureTangents) {
     if (tag[f] == 3) epi.push_back(t);
   }
   // The endocardium as a cavity (conservative, symmetric), the epicardium as an open face.
-  CavityLoad cavity{repair_surface(m.points, endo, 0, "endo").cavity, 5e3};
+  CavityLoad cavity{repair_surface(m.points, endo, 0, "endo").cavity, {0, 5e3}};
   {
     Mechanics problem(solid, fx.constraints, {cavity}, {});
     check(problem, perturbed(m.points, 2e-4, 7), 0.7);
   }
   {
-    Mechanics problem(solid, fx.constraints, {}, {FaceLoad{epi, 3e3}});
+    Mechanics problem(solid, fx.constraints, {}, {FaceLoad{epi, {0, 3e3}}});
     EXPECT_FALSE(problem.symmetric());
     check(problem, perturbed(m.points, 2e-4, 9), 0.7);
   }

@@ -12,6 +12,9 @@ namespace heart {
 
 class SparseCholesky {
  public:
+  // CHOLMOD's own messages are silenced: a matrix that is not positive definite is reported
+  // through try_factorize or a RuntimeError.
+  SparseCholesky() { llt_.cholmod().print = 0; }
   void analyze(const Eigen::SparseMatrix<double>& A);
   // RuntimeError if A is not positive definite.
   void factorize(const Eigen::SparseMatrix<double>& A);

@@ -58,10 +58,10 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
   const int nn = solid_.nodes();
   if (R) R->setZero(3 * nn);
   if (tangent) K_.set_zero();
-  double energy = solid_.evaluate(x, R, tangent ? &K_ : nullptr);
+  double energy = solid_.evaluate(x, R, tangent ? &K_ : nullptr, active_.at(lambda));
   if (!std::isfinite(energy)) return kInf;
   for (const auto& c : cavities_) {
-    const double p = lambda * c.pressure;
+    const double p = c.pressure.at(lambda);
     if (p == 0) continue;
     energy -= p * cavity_volume(c.cavity, x);
     if (R) *R -= p * cavity_volume_gradient(c.cavity, x);
@@ -77,7 +77,7 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
     }
   }
   for (const auto& f : faces_) {
-    const double p = lambda * f.pressure;
+    const double p = f.pressure.at(lambda);
     if (p == 0) continue;
     for (const auto& t : f.triangles) {
       const Eigen::Vector3d x0 = x.col(t[0]), x1 = x.col(t[1]), x2 = x.col(t[2]);
@@ -137,8 +137,9 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
   for (int it = 0;; ++it) {
     const double r = R.norm();
     report.residuals.push_back(r);
-    const bool small = r <= options_.residual_tolerance * r0 || r <= options_.absolute_tolerance;
-    if (small && (it == 0 || last_energy_norm <= options_.energy_tolerance * e0)) {
+    const bool relative = r <= options_.residual_tolerance * r0 &&
+                          (it == 0 || last_energy_norm <= options_.energy_tolerance * e0);
+    if (relative || r <= options_.absolute_tolerance) {
       report.converged = true;
       report.iterations = it;
       break;
@@ -148,7 +149,8 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
       break;
     }
     const Eigen::VectorXd dx = K.extend(linear_solve(-R, report));
-    const double slope = -R.dot(K.restrict(dx));  // dx . R < 0 for a descent direction
+    // -dPi/dalpha at alpha = 0: positive for a descent direction (a positive-definite tangent).
+    const double slope = -R.dot(K.restrict(dx));
     last_energy_norm = std::abs(slope);
     if (it == 0) e0 = last_energy_norm;
     // Backtracking: accept a finite state whose residual or (conservative problems) energy
@@ -164,9 +166,12 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
       if (!std::isfinite(trial_energy)) continue;
       trial_R = K.restrict(Rfull);
       const bool energy_down =
-          problem_.symmetric() && trial_energy <= energy + 1e-4 * alpha * slope + 1e-14 * std::abs(energy);
+          problem_.symmetric() &&
+          trial_energy <= energy - 1e-4 * alpha * std::max(slope, 0.0) + 1e-14 * std::abs(energy);
       accepted = trial_R.norm() < (1 - 1e-4 * alpha) * r || energy_down || r <= 10 * options_.absolute_tolerance;
     }
+    spdlog::trace("line search: step {:.3g}, slope {:.3e}, energy {:.6e} -> {:.6e}", 2 * alpha,
+                  slope, energy, trial_energy);
     if (!accepted) {
       report.iterations = it + 1;
       break;
@@ -189,11 +194,18 @@ void StaticSolver::solve(
     Points& x, int steps,
     const std::function<void(double, const Points&, const NewtonReport&)>& on_step) {
   if (steps < 1) fail_input("load steps must be at least 1, not {}", steps);
-  double lambda = 0, step = 1.0 / steps;
+  double lambda = 0, step = 1.0 / steps, last_step = 0;
   int cuts = 0;
+  Points previous = x;
   while (lambda < 1 - 1e-12) {
     const double target = std::min(1.0, lambda + step);
+    // Secant predictor from the last two converged states; the converged state itself if the
+    // prediction inverts an element.
     Points trial = x;
+    if (last_step > 0) {
+      trial = x + (x - previous) * ((target - lambda) / last_step);
+      if (!std::isfinite(problem_.evaluate(trial, target, nullptr, false))) trial = x;
+    }
     const NewtonReport report = newton(trial, target);
     if (!report.converged) {
       if (++cuts > options_.max_step_cuts) {
@@ -208,10 +220,16 @@ void StaticSolver::solve(
       spdlog::debug("load factor {:.6g}: no convergence, step cut to {:.3g}", target, step);
       continue;
     }
+    previous = x;
     x = trial;
+    last_step = target - lambda;
     lambda = target;
-    spdlog::debug("load factor {:.6g}: {} iterations, residual {:.3e} N", lambda,
-                  report.iterations, report.residuals.back());
+    if (spdlog::should_log(spdlog::level::debug)) {
+      std::string history;
+      for (double r : report.residuals) history += fmt::format(" {:.2e}", r);
+      spdlog::debug("load factor {:.6g}: {} iterations, residuals (N){}", lambda,
+                    report.iterations, history);
+    }
     if (on_step) on_step(lambda, x, report);
     if (cuts > 0 && report.iterations < 6) step = std::min(1.0 / steps, 2 * step);
   }

@@ -21,14 +21,20 @@
 
 namespace heart::mech {
 
+// A load ramps linearly from `start` at lambda = 0 to `end` at lambda = 1.
+struct Ramp {
+  double start = 0, end = 0;
+  double at(double lambda) const { return start + lambda * (end - start); }
+};
+
 struct CavityLoad {
   Cavity cavity;
-  double pressure = 0;  // Pa at lambda = 1
+  Ramp pressure;  // Pa
 };
 
 struct FaceLoad {
   std::vector<Triangle> triangles;  // outward normals
-  double pressure = 0;              // Pa at lambda = 1
+  Ramp pressure;                    // Pa
 };
 
 struct NodeSprings {
@@ -66,6 +72,9 @@ class Mechanics {
   // residual R = dPi/dx - f_face (3N) and the tangent on request. +inf if an element inverts.
   double evaluate(const Points& x, double lambda, Eigen::VectorXd* residual, bool tangent);
   BlockMatrix& matrix() { return K_; }
+  std::vector<CavityLoad>& cavity_loads() { return cavities_; }
+  std::vector<FaceLoad>& face_loads() { return faces_; }
+  Ramp& active_scale() { return active_; }  // multiplies the solid's active tension
   bool symmetric() const { return faces_.empty(); }
   const Solid& solid() const { return solid_; }
   const std::vector<CavityLoad>& cavities() const { return cavities_; }
@@ -75,6 +84,7 @@ class Mechanics {
   Constraints constraints_;
   std::vector<CavityLoad> cavities_;
   std::vector<FaceLoad> faces_;
+  Ramp active_{1, 1};
   BlockMatrix K_;
 };
 

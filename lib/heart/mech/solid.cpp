@@ -110,11 +110,14 @@ void Solid::cache_blocks(const BlockMatrix& K) const {
   cached_for_ = K.pattern_id();
 }
 
-double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) const {
+double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
+                       double active_scale) const {
   const std::size_t nc = mesh_.tets.size();
   const int nn = nodes();
   if (K) cache_blocks(*K);
   const bool nodal = options_.volume == VolumeTreatment::nodal;
+  // Weights of the element and nodal volumetric energies.
+  const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
   const Volumetric vol{options_.bulk_modulus};
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
   // Current volumes and their gradients d_a = dv_e/dx_a = v_e F^-T g_a.
@@ -141,14 +144,13 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) 
     const double W = isochoric_response(*law_, C, R, &S, K ? &CC : nullptr);
     if (!std::isfinite(W)) return kInf;
     double We = W;
-    if (active_[c] != 0) {
+    const double Ta = active_scale * active_[c];
+    if (Ta != 0) {
       const Eigen::Vector3d f0 = R.row(0).transpose();
-      We += 0.5 * active_[c] * (f0.dot(C * f0) - 1);
-      S += active_[c] * to_voigt(f0 * f0.transpose());
+      We += 0.5 * Ta * (f0.dot(C * f0) - 1);
+      S += Ta * to_voigt(f0 * f0.transpose());
     }
-    if (!nodal) {
-      We += vol.U(J);
-    }
+    We += ew * vol.U(J);
     energy += volume_[c] * We;
     if (!force && !K) continue;
     // B (6 x 12): dE_eng = B dx.
@@ -165,9 +167,9 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) 
     if (force) {
       const Eigen::Matrix<double, 12, 1> fe = V0 * B.transpose() * S;
       for (int a = 0; a < 4; ++a) force->segment<3>(3 * mesh_.tets[c][a]) += fe.segment<3>(3 * a);
-      if (!nodal)
+      if (ew > 0)
         for (int a = 0; a < 4; ++a)
-          force->segment<3>(3 * mesh_.tets[c][a]) += vol.dU(J) * dv[c].col(a);
+          force->segment<3>(3 * mesh_.tets[c][a]) += ew * vol.dU(J) * dv[c].col(a);
     }
     if (K) {
       Eigen::Matrix<double, 12, 12> Ke = V0 * B.transpose() * CC * B;
@@ -176,11 +178,12 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) 
         for (int b = 0; b < 4; ++b) {
           Ke.block<3, 3>(3 * a, 3 * b) +=
               V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3;
-          if (!nodal) {
+          if (ew > 0) {
             // U'' / V0 d_a d_b' + U' v (a_a a_b' - a_b a_a'), a_a = F^-T g_a.
             const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];
-            Ke.block<3, 3>(3 * a, 3 * b) += vol.d2U(J) / V0 * dv[c].col(a) * dv[c].col(b).transpose() +
-                                            vol.dU(J) * v[c] * (aa * ab.transpose() - ab * aa.transpose());
+            Ke.block<3, 3>(3 * a, 3 * b) +=
+                ew * (vol.d2U(J) / V0 * dv[c].col(a) * dv[c].col(b).transpose() +
+                      vol.dU(J) * v[c] * (aa * ab.transpose() - ab * aa.transpose()));
           }
         }
       for (int a = 0; a < 4; ++a)
@@ -193,8 +196,8 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) 
   std::vector<double> dU(nn);
   for (int n = 0; n < nn; ++n) {
     const double Jn = vn[n] / node_volume_[n];
-    energy += node_volume_[n] * vol.U(Jn);
-    dU[n] = vol.dU(Jn);
+    energy += nw * node_volume_[n] * vol.U(Jn);
+    dU[n] = nw * vol.dU(Jn);
   }
   if (!force && !K) return energy;
   for (std::size_t c = 0; c < nc; ++c) {
@@ -220,7 +223,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) 
       gn.assign(size, Eigen::Vector3d::Zero());
       for (int k = cell_ptr_[n]; k < cell_ptr_[n + 1]; ++k)
         for (int i = 0; i < 4; ++i) gn[cell_slots_[4 * k + i]] += 0.25 * dv[cells_[k]].col(i);
-      const double s = vol.d2U(vn[n] / node_volume_[n]) / node_volume_[n];
+      const double s = nw * vol.d2U(vn[n] / node_volume_[n]) / node_volume_[n];
       for (int i = 0; i < size; ++i)
         for (int j = 0; j < size; ++j) K->add(patch_blocks_[pb++], s * gn[i] * gn[j].transpose());
     }

@@ -28,6 +28,9 @@ enum class VolumeTreatment { nodal, element };
 struct SolidOptions {
   VolumeTreatment volume = VolumeTreatment::nodal;
   double bulk_modulus = 0;  // K of U(J) = K/2 (J - 1)^2, Pa
+  // nodal only: the share of the volumetric energy kept per element, which stiffens the
+  // nodal-pressure tetrahedron's soft modes (0: pure Bonet-Burton).
+  double element_fraction = 0;
 };
 
 class Solid {
@@ -43,7 +46,9 @@ class Solid {
 
   // Energy of the deformed positions x (3 x N); +inf if an element inverts or the law overflows.
   // With force and/or K: adds dPi/dx (3N) and d2Pi/dx2 (on a pattern that add_pattern made).
-  double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K) const;
+  // active_scale multiplies the cells' active tension.
+  double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
+                  double active_scale = 1) const;
 
   void set_active_tension(std::vector<double> Ta);  // per cell, Pa
   double reference_volume() const;

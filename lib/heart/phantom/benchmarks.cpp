@@ -28,6 +28,26 @@ TaggedMesh land_ellipsoid(int n) {
   return out;
 }
 
+TaggedMesh land_beam(double h) {
+  using units::mm;
+  TaggedMesh out;
+  out.mesh = slab(Eigen::Vector3d(10, 1, 1) * mm, h, {1, 0, 0});
+  std::vector<Triangle> tris;
+  std::vector<int> tags;
+  const double tol = 1e-9 * mm;
+  for (const auto& f : boundary_faces(out.mesh)) {
+    double xmax = 0, zmax = 0;
+    for (int a : f.tri) {
+      xmax = std::max(xmax, std::abs(out.mesh.points(0, a)));
+      zmax = std::max(zmax, std::abs(out.mesh.points(2, a)));
+    }
+    tris.push_back(f.tri);
+    tags.push_back(xmax < tol ? 1 : zmax < tol ? 2 : 3);
+  }
+  out.surfaces = extract_surface(out.mesh.points, tris, tags);
+  return out;
+}
+
 TetMesh slab(const Eigen::Vector3d& size, double h, const Eigen::Vector3d& fibre) {
   if (!(h > 0) || (size.array() <= 0).any()) fail_input("slab size and spacing must be positive");
   if (fibre.norm() == 0) fail_input("--fibre must not be the zero vector");

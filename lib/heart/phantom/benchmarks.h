@@ -16,6 +16,11 @@ struct TaggedMesh {
 // layers, 20 N cells around and 10 N from apex to base (60 N^2 (20 N - 1) tetrahedra).
 TaggedMesh land_ellipsoid(int resolution);
 
+// Land et al. 2015, problem 1: the beam [0, 10] x [0, 1] x [0, 1] mm as a slab of `spacing`
+// with fibres along x. Surface tags: 1 the clamped face x = 0, 2 the pressurised bottom face
+// z = 0, 3 the rest of the boundary.
+TaggedMesh land_beam(double spacing);
+
 // A box [0, size] (metres) of cubes of `spacing`, each split into six tetrahedra around its
 // main diagonal (conforming), with a uniform cell array `fibre`.
 TetMesh slab(const Eigen::Vector3d& size, double spacing, const Eigen::Vector3d& fibre);

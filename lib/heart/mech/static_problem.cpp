@@ -1,0 +1,294 @@
+#include "heart/mech/static_problem.h"
+
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
+
+#include <fstream>
+#include <optional>
+#include <set>
+
+#include "heart/core/error.h"
+#include "heart/core/units.h"
+#include "heart/io/files.h"
+#include "heart/mesh/surface_repair.h"
+
+namespace heart::mech {
+namespace {
+
+// A YAML map read key by key: unknown keys and bad values are input errors naming file:line.
+class Reader {
+ public:
+  Reader(const YAML::Node& node, std::string source, std::string prefix)
+      : node_(node), source_(std::move(source)), prefix_(std::move(prefix)) {
+    if (!node.IsMap()) fail_input("{}:{}: '{}' must be a map", source_, line(node), prefix_);
+  }
+  ~Reader() noexcept(false) {
+    if (std::uncaught_exceptions()) return;
+    for (const auto& kv : node_) {
+      const auto key = kv.first.as<std::string>();
+      if (!used_.count(key))
+        fail_input("{}:{}: unknown key '{}{}'", source_, line(kv.first), prefix_, key);
+    }
+  }
+  bool has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+  YAML::Node node(const std::string& key) {
+    used_.insert(key);
+    const YAML::Node n = node_[key];
+    if (!n) fail_input("{}: missing key '{}{}'", source_, prefix_, key);
+    return n;
+  }
+  double quantity(const std::string& key, const std::string& unit, double lo, double hi,
+                  std::optional<double> fallback = std::nullopt) {
+    if (!has(key)) {
+      if (fallback) return *fallback;
+      node(key);
+    }
+    const YAML::Node n = node(key);
+    double v = 0;
+    try {
+      if (!n.IsScalar()) throw std::invalid_argument("expected a number with an optional unit");
+      v = units::parse_quantity(n.as<std::string>(), unit);
+    } catch (const std::invalid_argument& e) {
+      fail_input("{}:{}: '{}{}': {}", source_, line(n), prefix_, key, e.what());
+    }
+    const double lo_si = units::parse_quantity(fmt::format("{} {}", lo, unit), unit);
+    const double hi_si = units::parse_quantity(fmt::format("{} {}", hi, unit), unit);
+    if (!(v >= lo_si && v <= hi_si))
+      fail_input("{}:{}: '{}{}' = {} is outside [{}, {}] {}", source_, line(n), prefix_, key,
+                 n.as<std::string>(), lo, hi, unit);
+    return v;
+  }
+  std::string text(const std::string& key, const std::set<std::string>& choices) {
+    const YAML::Node n = node(key);
+    const auto v = n.as<std::string>();
+    if (!choices.count(v)) {
+      std::string list;
+      for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
+      fail_input("{}:{}: '{}{}' = '{}': expected one of {}", source_, line(n), prefix_, key, v,
+                 list);
+    }
+    return v;
+  }
+  int integer(const std::string& key, int lo, int hi) {
+    const YAML::Node n = node(key);
+    int v = 0;
+    try {
+      v = n.as<int>();
+    } catch (const YAML::Exception&) {
+      fail_input("{}:{}: '{}{}' must be an integer", source_, line(n), prefix_, key);
+    }
+    if (v < lo || v > hi)
+      fail_input("{}:{}: '{}{}' = {} is outside [{}, {}]", source_, line(n), prefix_, key, v, lo,
+                 hi);
+    return v;
+  }
+  const std::string& source() const { return source_; }
+  static int line(const YAML::Node& n) { return n.Mark().line + 1; }
+
+ private:
+  YAML::Node node_;
+  std::string source_, prefix_;
+  std::set<std::string> used_;
+};
+
+std::vector<Triangle> tagged_triangles(const SurfaceMesh& s, int tag, const std::string& source) {
+  const auto& tags = require_array(s.cell_data, "tag", 1, s.triangles.size(), source);
+  const auto& ids = require_array(s.point_data, "mesh_point_id", 1,
+                                  static_cast<std::size_t>(s.points.cols()), source);
+  std::vector<Triangle> out;
+  for (std::size_t f = 0; f < s.triangles.size(); ++f)
+    if (static_cast<int>(tags.values[f]) == tag) {
+      Triangle t;
+      for (int k = 0; k < 3; ++k) t[k] = static_cast<int>(ids.values[s.triangles[f][k]]);
+      out.push_back(t);
+    }
+  if (out.empty()) fail_input("{}: no triangles with tag {}", source, tag);
+  return out;
+}
+
+// A frame with the cell's fibre as its first row (the Guccione law used here is transversely
+// isotropic: the sheet and normal directions enter alike, so any completion will do).
+std::vector<Eigen::Matrix3d> fibre_frames(const TetMesh& mesh, const std::string& source) {
+  const auto& f = require_array(mesh.cell_data, "fibre", 3, mesh.tets.size(), source);
+  std::vector<Eigen::Matrix3d> frames(mesh.tets.size());
+  for (std::size_t c = 0; c < mesh.tets.size(); ++c) {
+    const Eigen::Vector3d a(f.values[3 * c], f.values[3 * c + 1], f.values[3 * c + 2]);
+    if (!(a.norm() > 0)) fail_input("{}: fibre of cell {} is zero", source, c);
+    const Eigen::Vector3d e = a.normalized();
+    const Eigen::Vector3d s = e.unitOrthogonal(), n = e.cross(s);
+    frames[c].row(0) = e;
+    frames[c].row(1) = s;
+    frames[c].row(2) = n;
+  }
+  return frames;
+}
+
+}  // namespace
+
+StaticProblem parse_static_problem(const std::string& yaml, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    fail_input("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg);
+  }
+  StaticProblem p;
+  p.source = source;
+  Reader top(root, source, "");
+  {
+    Reader m(top.node("material"), source, "material.");
+    p.law = m.text("law", {"guccione", "mooney_rivlin"});
+    if (p.law == "guccione") {
+      p.C = m.quantity("C", "kPa", 1e-6, 1e6);
+      p.bf = m.quantity("bf", "1", 0, 1e3);
+      p.bt = m.quantity("bt", "1", 0, 1e3);
+      p.bfs = m.quantity("bfs", "1", 0, 1e3);
+    } else {
+      p.c1 = m.quantity("c1", "kPa", 0, 1e6);
+      p.c2 = m.quantity("c2", "kPa", 0, 1e6);
+    }
+  }
+  {
+    Reader v(top.node("volume"), source, "volume.");
+    p.treatment =
+        v.text("treatment", {"nodal", "element"}) == "nodal" ? VolumeTreatment::nodal
+                                                             : VolumeTreatment::element;
+    p.bulk_modulus = v.quantity("K", "kPa", 1e-6, 1e9);
+    p.element_fraction = v.quantity("element_fraction", "1", 0, 1, 0.0);
+  }
+  for (const auto& t : top.node("fixed")) p.fixed_tags.push_back(t.as<int>());
+  if (top.has("cavity")) p.cavity_tag = top.integer("cavity", 1, 1000);
+  if (top.has("face")) p.face_tag = top.integer("face", 1, 1000);
+  const YAML::Node stages = top.node("stages");
+  if (!stages.IsSequence() || stages.size() == 0)
+    fail_input("{}: 'stages' must be a non-empty list", source);
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    Reader s(stages[i], source, fmt::format("stages[{}].", i));
+    StaticStage st;
+    st.steps = s.integer("steps", 1, 100000);
+    st.cavity_pressure = s.quantity("cavity_pressure", "kPa", -1e3, 1e3, 0.0);
+    st.face_pressure = s.quantity("face_pressure", "kPa", -1e3, 1e3, 0.0);
+    st.active_tension = s.quantity("active_tension", "kPa", -1e4, 1e4, 0.0);
+    p.stages.push_back(st);
+  }
+  if (top.has("probes")) {
+    Reader pr(top.node("probes"), source, "probes.");
+    for (const auto& kv : top.node("probes")) {
+      const auto name = kv.first.as<std::string>();
+      const YAML::Node v = pr.node(name);
+      if (!v.IsSequence() || v.size() != 3)
+        fail_input("{}:{}: probe '{}' must be [x, y, z] in mm", source, Reader::line(v), name);
+      p.probes.emplace_back(name, Eigen::Vector3d(v[0].as<double>(), v[1].as<double>(),
+                                                  v[2].as<double>()) *
+                                      units::mm);
+    }
+  }
+  if (top.has("newton")) {
+    Reader n(top.node("newton"), source, "newton.");
+    p.newton.residual_tolerance = n.quantity("tolerance", "1", 1e-16, 1e-2, 1e-9);
+    if (n.has("max_iterations")) p.newton.max_iterations = n.integer("max_iterations", 1, 1000);
+  }
+  if (p.cavity_tag == 0)
+    for (const auto& s : p.stages)
+      if (s.cavity_pressure != 0) fail_input("{}: a cavity pressure needs 'cavity' (a tag)", source);
+  if (p.face_tag == 0)
+    for (const auto& s : p.stages)
+      if (s.face_pressure != 0) fail_input("{}: a face pressure needs 'face' (a tag)", source);
+  return p;
+}
+
+StaticProblem read_static_problem(const std::filesystem::path& path) {
+  std::ifstream in = io::open_input(path);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_static_problem(text, path.string());
+}
+
+StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
+                                const SurfaceMesh& surfaces, const std::string& source) {
+  std::shared_ptr<IsochoricLaw> law;
+  if (p.law == "guccione")
+    law = std::make_shared<Guccione>(p.C, p.bf, p.bt, p.bfs);
+  else
+    law = std::make_shared<MooneyRivlin>(p.c1, p.c2);
+  bool active = false;
+  for (const auto& s : p.stages) active = active || s.active_tension != 0;
+  const bool isotropic = p.law != "guccione" || (p.bf == p.bt && p.bt == p.bfs);
+  std::vector<Eigen::Matrix3d> frames;
+  if (!isotropic || active)
+    frames = fibre_frames(mesh, source);
+  else
+    frames.assign(mesh.tets.size(), Eigen::Matrix3d::Identity());
+  Solid solid(mesh, law, frames, {p.treatment, p.bulk_modulus, p.element_fraction});
+  if (active) solid.set_active_tension(std::vector<double>(mesh.tets.size(), 1.0));
+  Constraints cons;
+  cons.fixed.assign(3 * mesh.points.cols(), 0);
+  for (int tag : p.fixed_tags)
+    for (const auto& t : tagged_triangles(surfaces, tag, source + " surfaces"))
+      for (int a : t)
+        for (int i = 0; i < 3; ++i) cons.fixed[3 * a + i] = 1;
+  std::vector<CavityLoad> cavities;
+  std::vector<FaceLoad> faces;
+  if (p.cavity_tag)
+    cavities.push_back({repair_surface(mesh.points,
+                                       tagged_triangles(surfaces, p.cavity_tag, "surfaces"), 0,
+                                       fmt::format("surfaces (tag {})", p.cavity_tag))
+                            .cavity,
+                        {}});
+  if (p.face_tag) faces.push_back({tagged_triangles(surfaces, p.face_tag, "surfaces"), {}});
+  Mechanics mech(solid, cons, cavities, faces);
+  // Probes: nearest nodes.
+  std::vector<int> probe_nodes;
+  for (const auto& [name, q] : p.probes) {
+    Eigen::Index best = 0;
+    (mesh.points.colwise() - q).colwise().squaredNorm().minCoeff(&best);
+    const double d = (mesh.points.col(best) - q).norm();
+    if (d > 1e-3 * units::mm)
+      spdlog::warn("probe {}: the nearest node is {:.3g} mm away", name, d / units::mm);
+    probe_nodes.push_back(static_cast<int>(best));
+  }
+  StaticResult result;
+  std::vector<std::string> cols = {"stage", "load_factor", "cavity_pressure_kPa",
+                                   "face_pressure_kPa", "active_tension_kPa", "iterations"};
+  for (const auto& [name, q] : p.probes)
+    for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_mm", name, c));
+  result.path.set_columns(cols);
+  StaticSolver solver(mech, p.newton);
+  Points x = mesh.points;
+  StaticStage previous;
+  for (std::size_t i = 0; i < p.stages.size(); ++i) {
+    const StaticStage& s = p.stages[i];
+    if (!mech.cavity_loads().empty())
+      mech.cavity_loads()[0].pressure = {previous.cavity_pressure, s.cavity_pressure};
+    if (!mech.face_loads().empty())
+      mech.face_loads()[0].pressure = {previous.face_pressure, s.face_pressure};
+    mech.active_scale() = {previous.active_tension, s.active_tension};
+    solver.solve(x, s.steps, [&](double lambda, const Points& y, const NewtonReport& r) {
+      auto at = [&](double a, double b) { return a + lambda * (b - a); };
+      std::vector<std::string> row = {
+          std::to_string(i + 1), io::format_number(lambda),
+          io::format_number(at(previous.cavity_pressure, s.cavity_pressure) / units::kPa),
+          io::format_number(at(previous.face_pressure, s.face_pressure) / units::kPa),
+          io::format_number(at(previous.active_tension, s.active_tension) / units::kPa),
+          std::to_string(r.iterations)};
+      for (int n : probe_nodes)
+        for (int k = 0; k < 3; ++k) row.push_back(io::format_number(y(k, n) / units::mm));
+      result.path.add_row(row);
+      spdlog::info("stage {} load {:.4f}: {} Newton iterations, residual {:.2e} N", i + 1, lambda,
+                   r.iterations, r.residuals.back());
+    });
+    previous = s;
+  }
+  result.x = x;
+  result.iterations = solver.total_iterations();
+  result.factorisations = solver.total_factorisations();
+  result.assembly_seconds = solver.assembly_seconds();
+  result.solve_seconds = solver.solve_seconds();
+  result.factor_nonzeros = solver.factor_nonzeros();
+  result.free_dofs = mech.matrix().free_dofs();
+  result.blocks = mech.matrix().blocks();
+  return result;
+}
+
+}  // namespace heart::mech

@@ -1,0 +1,62 @@
+#pragma once
+// A static mechanics problem described as data (YAML), as the verification problems are:
+// material, volume treatment, fixed surfaces, pressure and active-tension load stages, and the
+// probe points to report. heart-simulate --static runs it.
+//
+//   material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}   # or mooney_rivlin: c1, c2
+//   volume: {treatment: nodal, K: 10 MPa, element_fraction: 0}
+//                                              # nodal (Bonet-Burton) or element (plain P1)
+//   fixed: [4]                                 # surface tags held in all directions
+//   cavity: 1                                  # tag of the cavity surface (closed at rings)
+//   face: 2                                    # tag of an open face under follower pressure
+//   stages:                                    # each ramps linearly from the previous values
+//     - {steps: 40, cavity_pressure: 10 kPa, face_pressure: 0, active_tension: 0}
+//   probes: {endo_apex: [0, 0, -17]}           # mm; the nearest mesh node is reported
+//   newton: {tolerance: 1e-9, max_iterations: 25}
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "heart/io/csv.h"
+#include "heart/mech/mechanics.h"
+#include "heart/mesh/mesh.h"
+
+namespace heart::mech {
+
+struct StaticStage {
+  int steps = 1;
+  double cavity_pressure = 0, face_pressure = 0, active_tension = 0;  // Pa, at the stage's end
+};
+
+struct StaticProblem {
+  std::string law = "guccione";
+  double C = 0, bf = 1, bt = 1, bfs = 1;  // Guccione (Pa)
+  double c1 = 0, c2 = 0;                  // Mooney-Rivlin (Pa)
+  VolumeTreatment treatment = VolumeTreatment::nodal;
+  double bulk_modulus = 0;  // Pa
+  double element_fraction = 0;
+  std::vector<int> fixed_tags;
+  int cavity_tag = 0, face_tag = 0;  // 0: none
+  std::vector<StaticStage> stages;
+  std::vector<std::pair<std::string, Eigen::Vector3d>> probes;  // m
+  NewtonOptions newton;
+  std::string source;
+};
+
+StaticProblem read_static_problem(const std::filesystem::path& path);
+StaticProblem parse_static_problem(const std::string& yaml, const std::string& source);
+
+struct StaticResult {
+  io::Table path;  // one row per converged load step: stage, loads, iterations, probe x,y,z (mm)
+  Points x;        // final positions
+  int iterations = 0, factorisations = 0;
+  double assembly_seconds = 0, solve_seconds = 0, factor_nonzeros = 0;
+  std::size_t free_dofs = 0, blocks = 0;
+};
+
+// surfaces: cell tag, point mesh_point_id. The mesh's cell `fibre` is used when the law or an
+// active tension needs it.
+StaticResult run_static_problem(const StaticProblem& problem, const TetMesh& mesh,
+                                const SurfaceMesh& surfaces, const std::string& mesh_source);
+
+}  // namespace heart::mech

@@ -1,0 +1,14 @@
+# Land et al. 2015, problem 2: passive inflation of the truncated ellipsoid to 10 kPa.
+# Mesh: heart-phantom --land-ellipsoid (surface tags 1 endocardium, 3 epicardium, 4 base).
+# Isotropic Guccione, C = 10 kPa; the benchmark's material is incompressible: here the
+# nodal-pressure tetrahedron with K = 1000 C stands in for it. The base is fixed in all
+# directions (the common variant, as FEniCS pulse runs it).
+material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}
+volume: {treatment: nodal, K: 10 MPa}
+fixed: [4]
+cavity: 1
+stages:
+  - {steps: 40, cavity_pressure: 10 kPa}
+probes:
+  endo_apex: [0, 0, -17]
+  epi_apex: [0, 0, -20]
