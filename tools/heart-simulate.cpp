@@ -63,6 +63,7 @@ int main(int argc, char** argv) {
                                         {"factor_nonzeros", r.factor_nonzeros},
                                         {"newton_iterations", double(r.iterations)},
                                         {"factorisations", double(r.factorisations)},
+                                        {"lu_factorisations", double(r.lu_factorisations)},
                                         {"assembly_s", r.assembly_seconds},
                                         {"linear_solve_s", r.solve_seconds},
                                         {"total_s", seconds}}));

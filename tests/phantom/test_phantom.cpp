@@ -73,3 +73,25 @@ TEST(LandEllipsoid, TaggedSurfacesAndCount) {
   EXPECT_NEAR(m.mesh.points.row(2).minCoeff(), -20 * mm, 1e-12);
   EXPECT_NEAR(m.mesh.points.row(2).maxCoeff(), 5 * mm, 1e-12);
 }
+
+TEST(LandEllipsoid, ProblemThreeFibresFollowTheLinearHelixRule) {
+  // Near the equator (|z| < 1 mm) the wall coordinate is t = (rho - 7 mm) / 3 mm, the
+  // meridian is vertical and c = (-sin phi, cos phi, 0): the helix angle atan2(f_z, f.c)
+  // must be 90 - 180 t degrees, within the centroid's sampling of t.
+  const auto land = phantom::land_ellipsoid(2);
+  const auto& f = land.mesh.cell_data.at("fibre").values;
+  int checked = 0;
+  for (std::size_t c = 0; c < land.mesh.tets.size(); ++c) {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int a : land.mesh.tets[c]) x += land.mesh.points.col(a) / 4;
+    const Eigen::Vector3d fc(f[3 * c], f[3 * c + 1], f[3 * c + 2]);
+    ASSERT_NEAR(fc.norm(), 1, 1e-12);
+    if (std::abs(x.z()) > 1e-3) continue;
+    const double phi = std::atan2(x.y(), x.x()), t = (std::hypot(x.x(), x.y()) - 7e-3) / 3e-3;
+    const double helix =
+        std::atan2(fc.z(), fc.dot(Eigen::Vector3d(-std::sin(phi), std::cos(phi), 0))) * 180 / M_PI;
+    EXPECT_NEAR(helix, 90 - 180 * t, 6.0) << "t " << t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 100);
+}

@@ -35,6 +35,9 @@ class SparseCholesky {
 // is analysed once; numeric factorisations are repeated on it.
 class SparseLU {
  public:
+  // UMFPACK's symmetric strategy: the tangents it sees are symmetric in pattern and nearly
+  // symmetric in value, for which ordering A + A' and preferring diagonal pivots fills less.
+  SparseLU() { lu_.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC; }
   void analyze(const Eigen::SparseMatrix<double>& A);
   void factorize(const Eigen::SparseMatrix<double>& A);  // RuntimeError if singular
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;

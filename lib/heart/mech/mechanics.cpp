@@ -115,6 +115,7 @@ Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonRep
   } else {
     // Non-symmetric (open-face follower loads) or indefinite: LU.
     if (problem_.symmetric()) spdlog::debug("tangent not positive definite: LU instead");
+    ++report.lu_factorisations;
     lu_.factorize(A);
     dx = lu_.solve(rhs);
   }
@@ -149,33 +150,53 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
       break;
     }
     const Eigen::VectorXd dx = K.extend(linear_solve(-R, report));
-    // -dPi/dalpha at alpha = 0: positive for a descent direction (a positive-definite tangent).
-    const double slope = -R.dot(K.restrict(dx));
-    last_energy_norm = std::abs(slope);
+    const Eigen::VectorXd dx_free = K.restrict(dx);
+    // s(alpha) = dx . R(x + alpha dx), the energy's slope along dx for conservative problems;
+    // s(0) < 0 for a descent direction.
+    const double s0 = R.dot(dx_free);
+    last_energy_norm = std::abs(s0);
     if (it == 0) e0 = last_energy_norm;
-    // Backtracking: accept a finite state whose residual or (conservative problems) energy
-    // decreases; halve the step otherwise.
-    double alpha = 1, trial_energy = kInf;
+    double trial_energy = kInf, s = 0;
     Eigen::VectorXd trial_R;
-    bool accepted = false;
-    for (int cut = 0; cut <= 10 && !accepted; ++cut, alpha *= 0.5) {
-      for (int n = 0; n < x.cols(); ++n) trial.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
+    auto try_step = [&](double a) {
+      for (int n = 0; n < x.cols(); ++n) trial.col(n) = x.col(n) + a * dx.segment<3>(3 * n);
       start = std::chrono::steady_clock::now();
       trial_energy = problem_.evaluate(trial, lambda, &Rfull, false);
       report.assembly_seconds += seconds_since(start);
-      if (!std::isfinite(trial_energy)) continue;
+      if (!std::isfinite(trial_energy)) return false;
       trial_R = K.restrict(Rfull);
-      const bool energy_down =
-          problem_.symmetric() &&
-          trial_energy <= energy - 1e-4 * alpha * std::max(slope, 0.0) + 1e-14 * std::abs(energy);
-      accepted = trial_R.norm() < (1 - 1e-4 * alpha) * r || energy_down || r <= 10 * options_.absolute_tolerance;
-    }
-    spdlog::trace("line search: step {:.3g}, slope {:.3e}, energy {:.6e} -> {:.6e}", 2 * alpha,
-                  slope, energy, trial_energy);
-    if (!accepted) {
+      s = trial_R.dot(dx_free);
+      return true;
+    };
+    // Halve the step while it inverts an element; then the line search of nonlinear finite
+    // element codes (Crisfield 1991, FEBio): secant steps towards s(alpha) = 0 while
+    // |s(alpha)| > 0.8 |s(0)|, within (0, 1]. It needs no energy, so it also serves the
+    // non-conservative follower loads.
+    double alpha = 1;
+    int halvings = 0;
+    while (!try_step(alpha) && ++halvings <= 20) alpha *= 0.5;
+    if (halvings > 20) {
       report.iterations = it + 1;
       break;
     }
+    double best_alpha = alpha, best_s = s;
+    Points best = trial;
+    Eigen::VectorXd best_R = trial_R;
+    double best_energy = trial_energy;
+    for (int k = 0; k < 6 && std::abs(best_s) > 0.8 * std::abs(s0); ++k) {
+      double next = (s0 != s) ? alpha * s0 / (s0 - s) : alpha;
+      if (!(next > 0) || next >= 1) break;  // the root is beyond the full step: keep it
+      next = std::max(next, 0.1 * alpha);
+      alpha = next;
+      if (!try_step(alpha)) break;
+      if (std::abs(s) < std::abs(best_s)) {
+        best_alpha = alpha, best_s = s, best = trial, best_R = trial_R, best_energy = trial_energy;
+      }
+    }
+    spdlog::trace("line search: step {:.3g}, s {:.3e} -> {:.3e}", best_alpha, s0, best_s);
+    trial = std::move(best);
+    trial_R = std::move(best_R);
+    trial_energy = best_energy;
     x = trial;
     energy = trial_energy;
     start = std::chrono::steady_clock::now();
@@ -185,6 +206,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
   }
   total_iterations_ += report.iterations;
   total_factorisations_ += report.factorisations;
+  total_lu_factorisations_ += report.lu_factorisations;
   assembly_seconds_ += report.assembly_seconds;
   solve_seconds_ += report.solve_seconds;
   return report;

@@ -1,5 +1,6 @@
 #include "heart/phantom/benchmarks.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "heart/core/error.h"
@@ -9,7 +10,7 @@
 
 namespace heart::phantom {
 
-TaggedMesh land_ellipsoid(int n) {
+TaggedMesh land_ellipsoid(int n, double endo_angle, double epi_angle) {
   using units::mm;
   if (n < 1) fail_input("--resolution must be at least 1");
   Shell shell;
@@ -25,6 +26,32 @@ TaggedMesh land_ellipsoid(int n) {
        {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
     for (const auto& t : *faces) tris.push_back(t), tags.push_back(tag);
   out.surfaces = extract_surface(out.mesh.points, tris, tags);
+  // Problem 3's fibres at the cell centres.
+  DataArray fibre{3, false, {}};
+  for (const auto& t : out.mesh.tets) {
+    Eigen::Vector3d x = Eigen::Vector3d::Zero();
+    for (int a : t) x += out.mesh.points.col(a) / 4;
+    const double rho = std::hypot(x.x(), x.y()), phi = std::atan2(x.y(), x.x());
+    // t from (rho / r_s(t))^2 + (z / r_l(t))^2 = 1, which decreases in t: bisection.
+    double lo = -0.5, hi = 1.5;
+    for (int it = 0; it < 100; ++it) {
+      const double tm = 0.5 * (lo + hi), rs = (7 + 3 * tm) * mm, rl = (17 + 3 * tm) * mm;
+      (std::pow(rho / rs, 2) + std::pow(x.z() / rl, 2) > 1 ? lo : hi) = tm;
+    }
+    const double tt = std::clamp(0.5 * (lo + hi), 0.0, 1.0);
+    const double rs = (7 + 3 * tt) * mm, rl = (17 + 3 * tt) * mm;
+    // The meridian (r_s sin s) e_rho - (r_l cos s) z, s = 0 at the apex; its tangent towards
+    // the base is r_s cos s e_rho + r_l sin s z.
+    const double sp = std::atan2(rho / rs, -x.z() / rl);
+    const Eigen::Vector3d e_rho(std::cos(phi), std::sin(phi), 0);
+    const Eigen::Vector3d m =
+        (rs * std::cos(sp) * e_rho + rl * std::sin(sp) * Eigen::Vector3d::UnitZ()).normalized();
+    const Eigen::Vector3d c(-std::sin(phi), std::cos(phi), 0);
+    const double a = (endo_angle + tt * (epi_angle - endo_angle)) * M_PI / 180;
+    const Eigen::Vector3d f = std::cos(a) * c + std::sin(a) * m;
+    fibre.values.insert(fibre.values.end(), {f.x(), f.y(), f.z()});
+  }
+  out.mesh.cell_data["fibre"] = std::move(fibre);
   return out;
 }
 
