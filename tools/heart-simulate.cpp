@@ -1,5 +1,6 @@
 // heart-simulate: the mechanics of the heart. This version runs static problems (--static):
 // the verification problems of the FEM core; the beat (issue 5) comes next.
+#include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
@@ -34,6 +35,11 @@ int main(int argc, char** argv) {
   app.add_option("--summary", summary, "Solver figures (quantity,value CSV)");
   return tool.run(argc, argv, [&] {
     using namespace heart;
+    // Every factorisation allocates and frees the same large buffers: keeping freed memory in
+    // the process instead of returning it to the kernel (glibc's default for blocks over
+    // 128 kB) saves the page faults, a third of the run time on this machine.
+    mallopt(M_MMAP_THRESHOLD, 1 << 30);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     const mech::StaticProblem problem = mech::read_static_problem(problem_path);
     TetMesh mesh = io::read_tet_mesh(mesh_path);
     const SurfaceMesh surfaces = io::read_surface(surfaces_path);
@@ -64,6 +70,7 @@ int main(int argc, char** argv) {
                                         {"newton_iterations", double(r.iterations)},
                                         {"factorisations", double(r.factorisations)},
                                         {"lu_factorisations", double(r.lu_factorisations)},
+                                        {"shifted_factorisations", double(r.shifted_factorisations)},
                                         {"assembly_s", r.assembly_seconds},
                                         {"linear_solve_s", r.solve_seconds},
                                         {"total_s", seconds}}));

@@ -17,13 +17,15 @@ void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
 
 void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!analyzed_) analyze(A);
+  llt_.setShift(0);
   llt_.factorize(A);
   if (llt_.info() != Eigen::Success)
     fail_runtime("CHOLMOD factorisation failed: the matrix is not positive definite");
 }
 
-bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A) {
+bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A, double shift) {
   if (!analyzed_) analyze(A);
+  llt_.setShift(shift);
   llt_.factorize(A);
   return llt_.info() == Eigen::Success;
 }

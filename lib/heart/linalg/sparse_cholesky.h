@@ -19,7 +19,7 @@ class SparseCholesky {
   // RuntimeError if A is not positive definite.
   void factorize(const Eigen::SparseMatrix<double>& A);
   // false if A is not positive definite (the caller can fall back to another factorisation).
-  bool try_factorize(const Eigen::SparseMatrix<double>& A);
+  bool try_factorize(const Eigen::SparseMatrix<double>& A, double shift = 0);  // A + shift I
   // Nonzeros of L and flops of one factorisation, from the symbolic analysis.
   double factor_nonzeros() { return llt_.cholmod().lnz; }
   double factor_flops() { return llt_.cholmod().fl; }

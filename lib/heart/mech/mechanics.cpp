@@ -110,11 +110,30 @@ Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonRep
   const auto& A = problem_.matrix().matrix();
   ++report.factorisations;
   Eigen::VectorXd dx;
-  if (problem_.symmetric() && cholesky_.try_factorize(A)) {
-    dx = cholesky_.solve(rhs);
-  } else {
-    // Non-symmetric (open-face follower loads) or indefinite: LU.
-    if (problem_.symmetric()) spdlog::debug("tangent not positive definite: LU instead");
+  bool done = false;
+  if (problem_.symmetric()) {
+    if (cholesky_.try_factorize(A)) {
+      dx = cholesky_.solve(rhs);
+      done = true;
+    } else {
+      // Not positive definite (the cavity pressure's -p d2V/dx2 can outweigh a soft wall far
+      // from equilibrium): the shifted tangent K + tau I (Levenberg-Marquardt) still gives a
+      // descent direction for the energy, where LU would give a saddle's Newton step. tau
+      // starts from a tenth of the last one that worked.
+      const double d = A.diagonal().cwiseAbs().maxCoeff();
+      for (double tau = std::max(1e-8 * d, 0.1 * shift_); tau < d && !done; tau *= 10) {
+        ++report.factorisations;
+        if (cholesky_.try_factorize(A, tau)) {
+          dx = cholesky_.solve(rhs);
+          done = true;
+          shift_ = tau;
+          ++report.shifted_factorisations;
+        }
+      }
+    }
+  }
+  if (!done) {
+    // Non-symmetric (open-face follower loads), or a shift did not help: LU.
     ++report.lu_factorisations;
     lu_.factorize(A);
     dx = lu_.solve(rhs);
@@ -207,6 +226,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
   total_iterations_ += report.iterations;
   total_factorisations_ += report.factorisations;
   total_lu_factorisations_ += report.lu_factorisations;
+  total_shifted_factorisations_ += report.shifted_factorisations;
   assembly_seconds_ += report.assembly_seconds;
   solve_seconds_ += report.solve_seconds;
   return report;

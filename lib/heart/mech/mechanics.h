@@ -59,7 +59,8 @@ struct NewtonReport {
   bool converged = false;
   int iterations = 0;
   int factorisations = 0;
-  int lu_factorisations = 0;  // of those, by LU (non-symmetric or indefinite tangents)
+  int lu_factorisations = 0;       // of those, by LU (non-symmetric tangents)
+  int shifted_factorisations = 0;  // Cholesky of K + tau I (indefinite tangents)
   std::vector<double> residuals;  // |R| per iteration (N)
   double assembly_seconds = 0, solve_seconds = 0;
 };
@@ -106,6 +107,7 @@ class StaticSolver {
   int total_iterations() const { return total_iterations_; }
   int total_factorisations() const { return total_factorisations_; }
   int total_lu_factorisations() const { return total_lu_factorisations_; }
+  int total_shifted_factorisations() const { return total_shifted_factorisations_; }
   double assembly_seconds() const { return assembly_seconds_; }
   double solve_seconds() const { return solve_seconds_; }
   double factor_nonzeros() { return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0; }
@@ -118,6 +120,8 @@ class StaticSolver {
   SparseCholesky cholesky_;
   SparseLU lu_;
   int total_iterations_ = 0, total_factorisations_ = 0, total_lu_factorisations_ = 0;
+  int total_shifted_factorisations_ = 0;
+  double shift_ = 0;
   double assembly_seconds_ = 0, solve_seconds_ = 0;
 };
 

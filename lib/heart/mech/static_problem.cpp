@@ -284,6 +284,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   result.iterations = solver.total_iterations();
   result.factorisations = solver.total_factorisations();
   result.lu_factorisations = solver.total_lu_factorisations();
+  result.shifted_factorisations = solver.total_shifted_factorisations();
   result.assembly_seconds = solver.assembly_seconds();
   result.solve_seconds = solver.solve_seconds();
   result.factor_nonzeros = solver.factor_nonzeros();
