@@ -10,8 +10,10 @@ LAND_SAMPLES := $(HEARTCAL)/samples/verification
 BEAM_SPACING := $(shell awk 'BEGIN{printf "%.10g", 0.5 / $(LAND_RESOLUTION)}')
 .PHONY: verify-land2015
 
-verify-land2015: $(VERIFY)/land2015.csv
-	@cat $<
+# The table of the resolution asked for, copied to verification/land2015.csv.
+verify-land2015: $(LAND)/land2015.csv
+	cp $< $(VERIFY)/land2015.csv
+	@cat $(VERIFY)/land2015.csv
 
 $(LAND):
 	mkdir -p $@
@@ -35,7 +37,7 @@ $(LAND)/p%.csv $(LAND)/p%_solver.csv &: $(LAND_SAMPLES)/land2015_p%.yaml $(LAND)
 LAST = awk -F, -v col=$(2) -v name=$(3) -v cells=$$(awk -F, '$$1=="tetrahedra"{print $$2}' $(4)) \
   'NR==1{for(i=1;i<=NF;i++)if($$i==col)c=i} END{printf "%s,%s,%s\n",name,v,cells} {v=$$c}' $(1)
 
-$(VERIFY)/land2015.csv: $(LAND)/p1.csv $(LAND)/p2.csv $(LAND)/p3.csv
+$(LAND)/land2015.csv: $(LAND)/p1.csv $(LAND)/p2.csv $(LAND)/p3.csv
 	{ echo quantity,value_mm,cells; \
 	  $(call LAST,$(LAND)/p1.csv,tip_z_mm,p1_deflection,$(LAND)/p1_solver.csv); \
 	  $(call LAST,$(LAND)/p2.csv,endo_apex_z_mm,p2_endo_apex_z,$(LAND)/p2_solver.csv); \

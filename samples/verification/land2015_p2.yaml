@@ -7,8 +7,12 @@ material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}
 volume: {treatment: nodal, K: 10 MPa}
 fixed: [4]
 cavity: 1
+# The load path in 45 steps, stopping exactly at 2.8 and 3.85 kPa, where the reference gives
+# Taylor-Hood values on the way up.
 stages:
-  - {steps: 40, cavity_pressure: 10 kPa}
+  - {steps: 14, cavity_pressure: 2.8 kPa}
+  - {steps: 7, cavity_pressure: 3.85 kPa}
+  - {steps: 24, cavity_pressure: 10 kPa}
 probes:
   endo_apex: [0, 0, -17]
   epi_apex: [0, 0, -20]

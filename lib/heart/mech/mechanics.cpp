@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "heart/core/error.h"
+#include "heart/mesh/tet_mesh_ops.h"
 
 namespace heart::mech {
 namespace {
@@ -102,7 +103,42 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
     if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
     if (tangent) K_.add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
   }
+  if (inertia_) {
+    const Inertia& in = *inertia_;
+    const double a = 1 / (in.dt * in.dt), b = in.alpha / in.dt;
+    for (int n = 0; n < nn; ++n) {
+      const Eigen::Vector3d d = x.col(n) - in.x_n.col(n);
+      const Eigen::Vector3d e = d - in.dt * in.v_n.col(n);
+      energy += 0.5 * in.mass[n] * (a * e.squaredNorm() + b * d.squaredNorm());
+      if (R) R->segment<3>(3 * n) += in.mass[n] * (a * e + b * d);
+      if (tangent) K_.add(n, n, in.mass[n] * (a + b) * Eigen::Matrix3d::Identity());
+    }
+  }
   return energy;
+}
+
+std::vector<double> lumped_mass(const TetMesh& mesh, double density) {
+  std::vector<double> m(mesh.points.cols(), 0.0);
+  for (const auto& t : mesh.tets) {
+    const double v = std::abs(signed_volume(mesh.points, t));
+    for (int a : t) m[a] += density * v / 4;
+  }
+  return m;
+}
+
+NewtonReport StaticSolver::dynamic_step(Points& x, const Inertia& inertia) {
+  problem_.set_inertia(&inertia);
+  Points trial = x;
+  NewtonReport report = newton(trial, 1.0);
+  problem_.set_inertia(nullptr);
+  if (!report.converged) {
+    std::string history;
+    for (double r : report.residuals) history += fmt::format(" {:.3e}", r);
+    fail_runtime("Newton did not converge in a time step of {:.4g} s; residual history (N):{}",
+                 inertia.dt, history);
+  }
+  x = trial;
+  return report;
 }
 
 Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {

@@ -42,6 +42,21 @@ struct NodeSprings {
   std::vector<double> stiffness;  // N/m per node
 };
 
+// Backward Euler inertia for one time step: the incremental potential
+//   1/(2 dt^2) |x - x_n - dt v_n|_M^2 + alpha/(2 dt) |x - x_n|_M^2
+// added to the static one, so that its stationary point is M (x - x_n - dt v_n)/dt^2 +
+// alpha M (x - x_n)/dt + dPi/dx = f: mass (lumped) and mass-proportional (Rayleigh alpha)
+// damping. Velocity after the step: v = (x - x_n) / dt.
+struct Inertia {
+  std::vector<double> mass;  // kg per node (lumped)
+  Points x_n, v_n;           // m, m/s
+  double dt = 0;             // s
+  double alpha = 0;          // 1/s
+};
+
+// Lumped mass: density times a quarter of each cell's volume on its nodes.
+std::vector<double> lumped_mass(const TetMesh& mesh, double density);
+
 struct Constraints {
   std::vector<char> fixed;  // per degree of freedom 3 n + i
   NodeSprings springs;
@@ -77,6 +92,7 @@ class Mechanics {
   std::vector<CavityLoad>& cavity_loads() { return cavities_; }
   std::vector<FaceLoad>& face_loads() { return faces_; }
   Ramp& active_scale() { return active_; }  // multiplies the solid's active tension
+  void set_inertia(const Inertia* inertia) { inertia_ = inertia; }  // nullptr: static
   bool symmetric() const { return faces_.empty(); }
   const Solid& solid() const { return solid_; }
   const std::vector<CavityLoad>& cavities() const { return cavities_; }
@@ -87,6 +103,7 @@ class Mechanics {
   std::vector<CavityLoad> cavities_;
   std::vector<FaceLoad> faces_;
   Ramp active_{1, 1};
+  const Inertia* inertia_ = nullptr;
   BlockMatrix K_;
 };
 
@@ -103,6 +120,10 @@ class StaticSolver {
   // step. RuntimeError with the residual history if a step cannot be made to converge.
   void solve(Points& x, int steps,
              const std::function<void(double lambda, const Points& x, const NewtonReport&)>& on_step);
+
+  // One backward Euler time step at load factor 1 from inertia.x_n (x in: the predictor; out:
+  // the end-of-step state). RuntimeError with the residual history if Newton fails.
+  NewtonReport dynamic_step(Points& x, const Inertia& inertia);
 
   int total_iterations() const { return total_iterations_; }
   int total_factorisations() const { return total_factorisations_; }
