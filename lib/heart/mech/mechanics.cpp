@@ -178,8 +178,21 @@ Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonRep
   return dx;
 }
 
+double StaticSolver::load_scale() {
+  if (load_scale_ < 0) {
+    Eigen::VectorXd R;
+    const Points& X = problem_.solid().mesh().points;
+    problem_.evaluate(X, 0.0, &R, false);
+    const double r0 = problem_.matrix().restrict(R).norm();
+    problem_.evaluate(X, 1.0, &R, false);
+    load_scale_ = std::max(r0, problem_.matrix().restrict(R).norm());
+  }
+  return load_scale_;
+}
+
 NewtonReport StaticSolver::newton(Points& x, double lambda) {
   NewtonReport report;
+  const double floor = options_.load_tolerance * load_scale();
   BlockMatrix& K = problem_.matrix();
   Eigen::VectorXd Rfull;
   auto start = std::chrono::steady_clock::now();
@@ -188,6 +201,10 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
   if (!std::isfinite(energy)) return report;
   Eigen::VectorXd R = K.restrict(Rfull);
   const double r0 = R.norm();
+  // What round-off leaves of a residual: 100 eps (largest stiffness) (largest coordinate).
+  const double roundoff = 100 * std::numeric_limits<double>::epsilon() *
+                          K.matrix().diagonal().cwiseAbs().maxCoeff() *
+                          x.cwiseAbs().maxCoeff();
   double e0 = 0, last_energy_norm = kInf;
   Points trial = x;
   for (int it = 0;; ++it) {
@@ -195,7 +212,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
     report.residuals.push_back(r);
     const bool relative = r <= options_.residual_tolerance * r0 &&
                           (it == 0 || last_energy_norm <= options_.energy_tolerance * e0);
-    if (relative || r <= options_.absolute_tolerance) {
+    if (relative || r <= std::max(floor, roundoff)) {
       report.converged = true;
       report.iterations = it;
       break;
@@ -246,6 +263,16 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
       if (!try_step(alpha)) break;
       if (std::abs(s) < std::abs(best_s)) {
         best_alpha = alpha, best_s = s, best = trial, best_R = trial_R, best_energy = trial_energy;
+      }
+    }
+    // A conservative problem must also go down in energy (Armijo), which the secant search
+    // alone does not ensure far from equilibrium; halve until it does.
+    if (problem_.symmetric() && s0 < 0) {
+      const double slack = 1e-13 * std::abs(energy);
+      for (int k = 0; k < 20 && !(best_energy <= energy + 1e-4 * best_alpha * s0 + slack); ++k) {
+        best_alpha *= 0.5;
+        if (!try_step(best_alpha)) continue;
+        best_s = s, best = trial, best_R = trial_R, best_energy = trial_energy;
       }
     }
     spdlog::trace("line search: step {:.3g}, s {:.3e} -> {:.3e}", best_alpha, s0, best_s);

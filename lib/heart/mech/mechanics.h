@@ -63,9 +63,14 @@ struct Constraints {
 };
 
 struct NewtonOptions {
-  double residual_tolerance = 1e-9;  // |R| <= tol |R_0| (R_0: the step's first residual)
+  // Converged when |R| <= tol |R_0| (R_0: the step's first residual) and the energy norm is
+  // down as far, or |R| is below the load floor or what round-off leaves (100 eps times the
+  // largest stiffness times the largest coordinate).
+  double residual_tolerance = 1e-9;
   double energy_tolerance = 1e-18;   // |dx . R| <= tol |dx_0 . R_0|
-  double absolute_tolerance = 1e-14; // N: a residual this small has converged
+  // |R| <= tol F, F the size of the loads (|R| at the reference positions, lambda 0 and 1):
+  // converged whatever R_0 was.
+  double load_tolerance = 1e-11;
   int max_iterations = 25;
   int max_step_cuts = 8;
 };
@@ -135,6 +140,7 @@ class StaticSolver {
 
  private:
   Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report);
+  double load_scale();
 
   Mechanics& problem_;
   NewtonOptions options_;
@@ -143,6 +149,7 @@ class StaticSolver {
   int total_iterations_ = 0, total_factorisations_ = 0, total_lu_factorisations_ = 0;
   int total_shifted_factorisations_ = 0;
   double shift_ = 0;
+  double load_scale_ = -1;
   double assembly_seconds_ = 0, solve_seconds_ = 0;
 };
 

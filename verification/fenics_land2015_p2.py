@@ -1,0 +1,118 @@
+#!/usr/bin/python3
+"""Independent reference for Land et al. 2015 problem 2 (not part of heartcal's build).
+
+Taylor-Hood P2-P1, exactly incompressible Guccione (isotropic, C = 10 kPa), base fixed,
+follower pressure on the endocardium ramped to 10 kPa, on the *same* tetrahedral mesh that
+heart-phantom --land-ellipsoid writes. Units: mm, kPa. Prints the endocardial and epicardial
+apex z at 2.8, 3.85 and 10 kPa (the pressures at which ../shared/reference gives values).
+
+  heart-phantom --land-ellipsoid --resolution 2 -o e.vtu --surfaces s.vtp
+  /usr/bin/python3 verification/fenics_land2015_p2.py e.vtu
+
+Needs python3-dolfin (Debian).
+"""
+import sys
+
+import re
+import struct
+import zlib
+
+import dolfin as df
+import numpy as np
+
+
+def read_vtu(path):
+    """Points (mm) and tetrahedra of a VTK XML file with zlib-compressed appended data, as
+    heartcal writes them (meshio 5.0 stops at their FieldData)."""
+    raw = open(path, "rb").read()
+    head, _, rest = raw.partition(b'<AppendedData encoding="raw">')
+    data = rest[rest.index(b"_") + 1:]
+    header = "<Q" if b'header_type="UInt64"' in head else "<I"
+    hsize = struct.calcsize(header)
+    text = head.decode()
+
+    def array(name, dtype):
+        tag = re.search(r'<DataArray[^>]*Name="%s"[^>]*>' % name, text).group(0)
+        off = int(re.search(r'offset="(\d+)"', tag).group(1))
+        nblocks = struct.unpack_from(header, data, off)[0]
+        sizes = struct.unpack_from(header[0] + header[1] * (3 + nblocks), data, off)[3:]
+        pos, out = off + hsize * (3 + nblocks), b""
+        for n in sizes:
+            out += zlib.decompress(data[pos:pos + n])
+            pos += n
+        return np.frombuffer(out, dtype=dtype)
+
+    points = array("Points", np.float64).reshape(-1, 3)
+    cells = array("connectivity", np.int64).reshape(-1, 4)
+    if 'Name="length_unit"' not in text:
+        raise SystemExit(path + ": no length_unit")
+    return points, cells
+
+
+points, cells = read_vtu(sys.argv[1])  # mm, as every heartcal file
+mesh = df.Mesh()
+ed = df.MeshEditor()
+ed.open(mesh, "tetrahedron", 3, 3)
+ed.init_vertices(len(points))
+ed.init_cells(len(cells))
+for i, p in enumerate(points):
+    ed.add_vertex(i, p)
+for i, c in enumerate(cells):
+    ed.add_cell(i, np.array(c, dtype=np.uintp))
+ed.close()
+mesh.init(2, 3)
+
+# Facet markers: 4 the base plane z = 5 mm, 1 the endocardium (boundary facets whose midpoint
+# lies inside the mid-wall ellipsoid r_s = 8.5, r_l = 18.5 mm).
+markers = df.MeshFunction("size_t", mesh, 2, 0)
+for f in df.facets(mesh):
+    if not f.exterior():
+        continue
+    x = f.midpoint()
+    if abs(x.z() - 5.0) < 1e-6:
+        markers[f] = 4
+    elif (x.x() ** 2 + x.y() ** 2) / 8.5**2 + x.z() ** 2 / 18.5**2 < 1:
+        markers[f] = 1
+ds = df.Measure("ds", domain=mesh, subdomain_data=markers)
+
+P2 = df.VectorElement("Lagrange", mesh.ufl_cell(), 2)
+P1 = df.FiniteElement("Lagrange", mesh.ufl_cell(), 1)
+W = df.FunctionSpace(mesh, df.MixedElement([P2, P1]))
+w = df.Function(W)
+u, p = df.split(w)
+v, q = df.TestFunctions(W)
+bc = df.DirichletBC(W.sub(0), df.Constant((0, 0, 0)), markers, 4)
+
+I = df.Identity(3)
+F = I + df.grad(u)
+J = df.det(F)
+E = 0.5 * (F.T * F - I)
+C_mat = 10.0  # kPa
+psi = C_mat / 2 * (df.exp(df.inner(E, E)) - 1)
+pressure = df.Constant(0.0)
+N = df.FacetNormal(mesh)
+Pi = psi * df.dx - p * (J - 1) * df.dx
+R = df.derivative(Pi, w, df.TestFunction(W))
+# Follower pressure on the endocardium (normal out of the wall = into the cavity is -N here,
+# so the cavity pushes the wall along -N): external work pressure * J F^-T N . v.
+R += pressure * df.inner(J * df.inv(F).T * N, v) * ds(1)
+Jac = df.derivative(R, w)
+problem = df.NonlinearVariationalProblem(R, w, bc, Jac)
+solver = df.NonlinearVariationalSolver(problem)
+prm = solver.parameters["newton_solver"]
+prm["linear_solver"] = "mumps" if df.has_linear_algebra_backend("PETSc") else "default"
+prm["relative_tolerance"] = 1e-10
+prm["absolute_tolerance"] = 1e-9
+prm["maximum_iterations"] = 30
+
+endo = np.array([0.0, 0.0, -17.0])
+epi = np.array([0.0, 0.0, -20.0])
+path = list(np.linspace(0, 2.8, 15)[1:]) + list(np.linspace(2.8, 3.85, 8)[1:]) + list(
+    np.linspace(3.85, 10, 25)[1:])
+for P in path:
+    pressure.assign(P)
+    it, ok = solver.solve()
+    uu = w.sub(0, deepcopy=True)
+    if any(abs(P - r) < 1e-9 for r in (2.8, 3.85, 10.0)):
+        print(f"{P:.2f} kPa: endo apex z {endo[2] + uu(endo)[2]:.4f} mm, "
+              f"epi apex z {epi[2] + uu(epi)[2]:.4f} mm ({mesh.num_cells()} tets)", flush=True)
