@@ -26,7 +26,8 @@ heart_test(test_ep ep/test_eikonal.cpp)
 heart_test(test_fibres fibres/test_fibres.cpp)
 add_dependencies(test_fibres heart-phantom heart-mesh)
 heart_test(test_tools tools/test_heart_volumes.cpp tools/test_heart_observe.cpp
-           tools/test_heart_mesh.cpp tools/test_heart_activate.cpp)
-add_dependencies(test_tools heart-volumes heart-observe heart-phantom heart-mesh heart-activate)
+           tools/test_heart_mesh.cpp tools/test_heart_activate.cpp tools/test_heart_simulate.cpp)
+add_dependencies(test_tools heart-volumes heart-observe heart-phantom heart-mesh heart-activate
+                 heart-simulate)
 heart_test(test_mech mech/test_material.cpp mech/test_solid.cpp mech/test_static_problem.cpp
            mech/test_dynamics.cpp)

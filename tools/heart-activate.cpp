@@ -64,8 +64,7 @@ int main(int argc, char** argv) {
         "activation {:.1f} to {:.1f} ms ({} face solves for {} nodes; propagation {:.2f} s, "
         "with setup {:.2f} s); APD {:.1f} ms after {} beats",
         *lo / units::ms, *hi / units::ms, a.local_solves, mesh.points.cols(), a.solve_seconds,
-        seconds,
-        a.apd / units::ms, a.restitution_beats);
+        seconds, a.apd / units::ms, a.restitution_beats);
     cli::OutputFiles out;
     io::write_tet_mesh(out.add(output), mesh);
     if (!summary.empty())

@@ -108,8 +108,7 @@ int main(int argc, char** argv) {
       io::write_tet_mesh(out.add(output), m.mesh);
       io::write_surface(out.add(surfaces), m.surfaces);
       spdlog::info("Land 2015 {}: {} tetrahedra, {} points", land ? "ellipsoid" : "beam",
-                   m.mesh.tets.size(),
-                   m.mesh.points.cols());
+                   m.mesh.tets.size(), m.mesh.points.cols());
     } else if (!slab.empty()) {
       const Eigen::Vector3d size = parse_triplet(slab, 'x', "--slab") * units::mm;
       const TetMesh m =

@@ -50,8 +50,8 @@ int main(int argc, char** argv) {
     spdlog::info(
         "{} tetrahedra, {} free dofs: {} Newton iterations, {} factorisations, {:.2f} s "
         "(assembly {:.2f} s, linear solves {:.2f} s); factor nonzeros {:.3g}",
-        mesh.tets.size(), r.free_dofs, r.iterations, r.factorisations, seconds,
-        r.assembly_seconds, r.solve_seconds, r.factor_nonzeros);
+        mesh.tets.size(), r.free_dofs, r.iterations, r.factorisations, seconds, r.assembly_seconds,
+        r.solve_seconds, r.factor_nonzeros);
     cli::OutputFiles out;
     io::write_csv(out.add(output), r.path);
     if (!deformed.empty()) {
@@ -62,18 +62,19 @@ int main(int argc, char** argv) {
       io::write_tet_mesh(out.add(deformed), mesh);
     }
     if (!summary.empty())
-      io::write_csv(out.add(summary),
-                    io::quantity_table({{"tetrahedra", double(mesh.tets.size())},
-                                        {"free_dofs", double(r.free_dofs)},
-                                        {"matrix_blocks", double(r.blocks)},
-                                        {"factor_nonzeros", r.factor_nonzeros},
-                                        {"newton_iterations", double(r.iterations)},
-                                        {"factorisations", double(r.factorisations)},
-                                        {"lu_factorisations", double(r.lu_factorisations)},
-                                        {"shifted_factorisations", double(r.shifted_factorisations)},
-                                        {"assembly_s", r.assembly_seconds},
-                                        {"linear_solve_s", r.solve_seconds},
-                                        {"total_s", seconds}}));
+      io::write_csv(
+          out.add(summary),
+          io::quantity_table({{"tetrahedra", double(mesh.tets.size())},
+                              {"free_dofs", double(r.free_dofs)},
+                              {"matrix_blocks", double(r.blocks)},
+                              {"factor_nonzeros", r.factor_nonzeros},
+                              {"newton_iterations", double(r.iterations)},
+                              {"factorisations", double(r.factorisations)},
+                              {"lu_factorisations", double(r.lu_factorisations)},
+                              {"shifted_factorisations", double(r.shifted_factorisations)},
+                              {"assembly_s", r.assembly_seconds},
+                              {"linear_solve_s", r.solve_seconds},
+                              {"total_s", seconds}}));
     out.commit();
   });
 }

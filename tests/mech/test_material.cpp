@@ -54,9 +54,13 @@ void check_law(const IsochoricLaw& law) {
 
 }  // namespace
 
-TEST(Material, MooneyRivlinStressAndTangent) { check_law(MooneyRivlin(3.0, 1.5)); }
+TEST(Material, MooneyRivlinStressAndTangent) {
+  check_law(MooneyRivlin(3.0, 1.5));
+}
 
-TEST(Material, GuccioneStressAndTangent) { check_law(Guccione(2.0, 8, 2, 4)); }
+TEST(Material, GuccioneStressAndTangent) {
+  check_law(Guccione(2.0, 8, 2, 4));
+}
 
 TEST(Material, IsochoricStressVanishesAtRestAndUnderPureDilatation) {
   // W_bar(J^-2/3 C) does not see a dilatation: S_iso = 0 for C = s^2 I.

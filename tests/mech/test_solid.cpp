@@ -37,7 +37,9 @@ std::vector<Eigen::Matrix3d> frames(const TetMesh& m) {
   return f;
 }
 
-Eigen::MatrixXd dense(const BlockMatrix& K) { return Eigen::MatrixXd(K.matrix()); }
+Eigen::MatrixXd dense(const BlockMatrix& K) {
+  return Eigen::MatrixXd(K.matrix());
+}
 
 void check(Mechanics& problem, const Points& x, double lambda) {
   BlockMatrix& K = problem.matrix();
@@ -94,7 +96,8 @@ TEST(Solid, ForcesAndTangentMatchFiniteDifferences) {
 TEST(Solid, ActiveStressMooneyRivlinAndSprings) {
   Fixture fx;
   const auto& m = fx.land.mesh;
-  Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m), {VolumeTreatment::nodal, 1e6});
+  Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m),
+              {VolumeTreatment::nodal, 1e6});
   solid.set_active_tension(std::vector<double>(m.tets.size(), 60e3));
   fx.constraints.springs.nodes = {20, 30, 40};
   fx.constraints.springs.stiffness = {10, 20, 30};

@@ -63,3 +63,22 @@ TEST(StaticProblem, LandProblem2CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -27.99, 0.02);
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
 }
+
+TEST(StaticProblem, LandProblem1CoarseRegression) {
+  // The beam at 0.5 mm (480 tetrahedra), follower pressure on its bottom face (LU): the tip's z
+  // is 2.905 mm on this mesh (regression); finer meshes approach the codes' 4.0-4.2 mm.
+  const auto beam = phantom::land_beam(0.5e-3);
+  const char* p1 = R"(material: {law: guccione, C: 2 kPa, bf: 8, bt: 2, bfs: 4}
+volume: {treatment: nodal, K: 2 MPa}
+fixed: [1]
+face: 2
+stages:
+  - {steps: 10, face_pressure: 0.004 kPa}
+probes:
+  tip: [10, 0.5, 1]
+)";
+  const StaticResult r =
+      run_static_problem(parse_static_problem(p1, "p1.yaml"), beam.mesh, beam.surfaces, "beam");
+  EXPECT_NEAR(r.path.numbers("tip_z_mm").back(), 2.905, 0.002);
+  EXPECT_GT(r.lu_factorisations, 0);  // the follower face load is not symmetric
+}

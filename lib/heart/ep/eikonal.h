@@ -39,8 +39,8 @@ struct EikonalMedium {
 struct EikonalSeeds {
   struct Node {
     int node;
-    double t;     // s
-    int source;   // index into sources, or -1 (a region onset, a boundary condition)
+    double t;    // s
+    int source;  // index into sources, or -1 (a region onset, a boundary condition)
   };
   struct Source {
     Eigen::Vector3d x;  // m
@@ -73,9 +73,9 @@ class EikonalSolver {
     int source;
   };
   struct State {
-    std::vector<double> T;      // s
-    std::vector<int> source;    // the point source a node's front came from, or -1
-    std::vector<double> r0;     // T0 of that source at the node (s)
+    std::vector<double> T;    // s
+    std::vector<int> source;  // the point source a node's front came from, or -1
+    std::vector<double> r0;   // T0 of that source at the node (s)
   };
   // The candidate time of node w from the face of cell opposite it, after node v changed.
   Candidate face_update(int cell, int w, int v, const State& st, const EikonalSeeds& seeds) const;

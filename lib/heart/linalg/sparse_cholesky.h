@@ -3,8 +3,8 @@
 // Eigen's CholmodSupport. The symbolic analysis is done once per sparsity pattern; numeric
 // factorisations are repeated on it.
 #include <Eigen/CholmodSupport>
-#include <Eigen/UmfPackSupport>
 #include <Eigen/Sparse>
+#include <Eigen/UmfPackSupport>
 
 #include <string>
 

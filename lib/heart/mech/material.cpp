@@ -111,7 +111,8 @@ double isochoric_response(const IsochoricLaw& law, const Eigen::Matrix3d& C,
     Tangent6 odot;
     for (int m = 0; m < 6; ++m)
       for (int n = 0; n < 6; ++n)
-        odot(m, n) = 0.5 * (Ci(kI[m], kI[n]) * Ci(kJ[m], kJ[n]) + Ci(kI[m], kJ[n]) * Ci(kJ[m], kI[n]));
+        odot(m, n) =
+            0.5 * (Ci(kI[m], kI[n]) * Ci(kJ[m], kJ[n]) + Ci(kI[m], kJ[n]) * Ci(kJ[m], kI[n]));
     T += 2.0 / 3 * trS * (odot - ci * ci.transpose() / 3);
     // - 2/3 (C^-1 (x) S_iso + S_iso (x) C^-1).
     T -= 2.0 / 3 * (ci * Siso.transpose() + Siso * ci.transpose());

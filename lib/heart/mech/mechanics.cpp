@@ -43,8 +43,8 @@ BlockMatrix make_matrix(const Solid& solid, const std::vector<char>& fixed,
 
 }  // namespace
 
-Mechanics::Mechanics(const Solid& solid, Constraints constraints,
-                     std::vector<CavityLoad> cavities, std::vector<FaceLoad> faces)
+Mechanics::Mechanics(const Solid& solid, Constraints constraints, std::vector<CavityLoad> cavities,
+                     std::vector<FaceLoad> faces)
     : solid_(solid),
       constraints_(std::move(constraints)),
       cavities_(std::move(cavities)),
@@ -203,8 +203,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
   const double r0 = R.norm();
   // What round-off leaves of a residual: 100 eps (largest stiffness) (largest coordinate).
   const double roundoff = 100 * std::numeric_limits<double>::epsilon() *
-                          K.matrix().diagonal().cwiseAbs().maxCoeff() *
-                          x.cwiseAbs().maxCoeff();
+                          K.matrix().diagonal().cwiseAbs().maxCoeff() * x.cwiseAbs().maxCoeff();
   double e0 = 0, last_energy_norm = kInf;
   Points trial = x;
   for (int it = 0;; ++it) {
@@ -332,8 +331,8 @@ void StaticSolver::solve(
     if (spdlog::should_log(spdlog::level::debug)) {
       std::string history;
       for (double r : report.residuals) history += fmt::format(" {:.2e}", r);
-      spdlog::debug("load factor {:.6g}: {} iterations, residuals (N){}", lambda,
-                    report.iterations, history);
+      spdlog::debug("load factor {:.6g}: {} iterations, residuals (N){}", lambda, report.iterations,
+                    history);
     }
     if (on_step) on_step(lambda, x, report);
     if (cuts > 0 && report.iterations < 6) step = std::min(1.0 / steps, 2 * step);

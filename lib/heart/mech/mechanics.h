@@ -67,7 +67,7 @@ struct NewtonOptions {
   // down as far, or |R| is below the load floor or what round-off leaves (100 eps times the
   // largest stiffness times the largest coordinate).
   double residual_tolerance = 1e-9;
-  double energy_tolerance = 1e-18;   // |dx . R| <= tol |dx_0 . R_0|
+  double energy_tolerance = 1e-18;  // |dx . R| <= tol |dx_0 . R_0|
   // |R| <= tol F, F the size of the loads (|R| at the reference positions, lambda 0 and 1):
   // converged whatever R_0 was.
   double load_tolerance = 1e-11;
@@ -81,7 +81,7 @@ struct NewtonReport {
   int factorisations = 0;
   int lu_factorisations = 0;       // of those, by LU (non-symmetric tangents)
   int shifted_factorisations = 0;  // Cholesky of K + tau I (indefinite tangents)
-  std::vector<double> residuals;  // |R| per iteration (N)
+  std::vector<double> residuals;   // |R| per iteration (N)
   double assembly_seconds = 0, solve_seconds = 0;
 };
 
@@ -123,8 +123,9 @@ class StaticSolver {
   // From lambda = 0 to 1 in `steps` equal steps, halving a step that fails (up to
   // max_step_cuts times) and growing back after successes. on_step runs after each converged
   // step. RuntimeError with the residual history if a step cannot be made to converge.
-  void solve(Points& x, int steps,
-             const std::function<void(double lambda, const Points& x, const NewtonReport&)>& on_step);
+  void solve(
+      Points& x, int steps,
+      const std::function<void(double lambda, const Points& x, const NewtonReport&)>& on_step);
 
   // One backward Euler time step at load factor 1 from inertia.x_n (x in: the predictor; out:
   // the end-of-step state). RuntimeError with the residual history if Newton fails.

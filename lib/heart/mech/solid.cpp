@@ -159,8 +159,9 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
     for (int a = 0; a < 4; ++a)
       for (int m = 0; m < 6; ++m) {
         const int I = kI[m], Jm = kJ[m];
-        const Eigen::Vector3d row = (I == Jm) ? Eigen::Vector3d(g(a, I) * F.col(I))
-                                              : Eigen::Vector3d(g(a, Jm) * F.col(I) + g(a, I) * F.col(Jm));
+        const Eigen::Vector3d row =
+            (I == Jm) ? Eigen::Vector3d(g(a, I) * F.col(I))
+                      : Eigen::Vector3d(g(a, Jm) * F.col(I) + g(a, I) * F.col(Jm));
         B.block<1, 3>(m, 3 * a) = row.transpose();
       }
     const double V0 = volume_[c];
@@ -176,8 +177,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       const Eigen::Matrix3d Sm = from_voigt(S);
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) {
-          Ke.block<3, 3>(3 * a, 3 * b) +=
-              V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3;
+          Ke.block<3, 3>(3 * a, 3 * b) += V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3;
           if (ew > 0) {
             // U'' / V0 d_a d_b' + U' v (a_a a_b' - a_b a_a'), a_a = F^-T g_a.
             const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];

@@ -67,7 +67,7 @@ class Solid {
   std::vector<int> patch_ptr_, patch_;
   std::vector<int> cell_ptr_, cells_, cell_slots_;
   mutable std::vector<int> element_blocks_, patch_blocks_;  // cached for the last matrix seen
-  mutable std::uint64_t cached_for_ = 0;  // BlockMatrix::pattern_id of the cache
+  mutable std::uint64_t cached_for_ = 0;                    // BlockMatrix::pattern_id of the cache
   void cache_blocks(const BlockMatrix& K) const;
 };
 

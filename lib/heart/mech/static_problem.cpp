@@ -152,9 +152,8 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
   }
   {
     Reader v(top.node("volume"), source, "volume.");
-    p.treatment =
-        v.text("treatment", {"nodal", "element"}) == "nodal" ? VolumeTreatment::nodal
-                                                             : VolumeTreatment::element;
+    p.treatment = v.text("treatment", {"nodal", "element"}) == "nodal" ? VolumeTreatment::nodal
+                                                                       : VolumeTreatment::element;
     p.bulk_modulus = v.quantity("K", "kPa", 1e-6, 1e9);
     p.element_fraction = v.quantity("element_fraction", "1", 0, 1, 0.0);
   }
@@ -180,9 +179,9 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
       const YAML::Node v = pr.node(name);
       if (!v.IsSequence() || v.size() != 3)
         fail_input("{}:{}: probe '{}' must be [x, y, z] in mm", source, Reader::line(v), name);
-      p.probes.emplace_back(name, Eigen::Vector3d(v[0].as<double>(), v[1].as<double>(),
-                                                  v[2].as<double>()) *
-                                      units::mm);
+      p.probes.emplace_back(
+          name,
+          Eigen::Vector3d(v[0].as<double>(), v[1].as<double>(), v[2].as<double>()) * units::mm);
     }
   }
   if (top.has("newton")) {
@@ -192,7 +191,8 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
   }
   if (p.cavity_tag == 0)
     for (const auto& s : p.stages)
-      if (s.cavity_pressure != 0) fail_input("{}: a cavity pressure needs 'cavity' (a tag)", source);
+      if (s.cavity_pressure != 0)
+        fail_input("{}: a cavity pressure needs 'cavity' (a tag)", source);
   if (p.face_tag == 0)
     for (const auto& s : p.stages)
       if (s.face_pressure != 0) fail_input("{}: a face pressure needs 'face' (a tag)", source);
@@ -231,11 +231,11 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   std::vector<CavityLoad> cavities;
   std::vector<FaceLoad> faces;
   if (p.cavity_tag)
-    cavities.push_back({repair_surface(mesh.points,
-                                       tagged_triangles(surfaces, p.cavity_tag, "surfaces"), 0,
-                                       fmt::format("surfaces (tag {})", p.cavity_tag))
-                            .cavity,
-                        {}});
+    cavities.push_back(
+        {repair_surface(mesh.points, tagged_triangles(surfaces, p.cavity_tag, "surfaces"), 0,
+                        fmt::format("surfaces (tag {})", p.cavity_tag))
+             .cavity,
+         {}});
   if (p.face_tag) faces.push_back({tagged_triangles(surfaces, p.face_tag, "surfaces"), {}});
   Mechanics mech(solid, cons, cavities, faces);
   // Probes: nearest nodes.
@@ -249,8 +249,9 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     probe_nodes.push_back(static_cast<int>(best));
   }
   StaticResult result;
-  std::vector<std::string> cols = {"stage", "load_factor", "cavity_pressure_kPa",
-                                   "face_pressure_kPa", "active_tension_kPa", "iterations"};
+  std::vector<std::string> cols = {
+      "stage",     "load_factor", "cavity_pressure_kPa", "face_pressure_kPa", "active_tension_kPa",
+      "iterations"};
   for (const auto& [name, q] : p.probes)
     for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_mm", name, c));
   result.path.set_columns(cols);
@@ -267,7 +268,8 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     solver.solve(x, s.steps, [&](double lambda, const Points& y, const NewtonReport& r) {
       auto at = [&](double a, double b) { return a + lambda * (b - a); };
       std::vector<std::string> row = {
-          std::to_string(i + 1), io::format_number(lambda),
+          std::to_string(i + 1),
+          io::format_number(lambda),
           io::format_number(at(previous.cavity_pressure, s.cavity_pressure) / units::kPa),
           io::format_number(at(previous.face_pressure, s.face_pressure) / units::kPa),
           io::format_number(at(previous.active_tension, s.active_tension) / units::kPa),
