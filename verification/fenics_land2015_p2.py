@@ -49,6 +49,7 @@ def read_vtu(path):
     return points, cells
 
 
+df.parameters["form_compiler"]["quadrature_degree"] = 4  # the default for exp(Q) is far higher
 points, cells = read_vtu(sys.argv[1])  # mm, as every heartcal file
 mesh = df.Mesh()
 ed = df.MeshEditor()

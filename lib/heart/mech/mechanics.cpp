@@ -321,7 +321,12 @@ void StaticSolver::solve(
             target, step, cuts - 1, history);
       }
       step *= 0.5;
-      spdlog::debug("load factor {:.6g}: no convergence, step cut to {:.3g}", target, step);
+      if (spdlog::should_log(spdlog::level::debug)) {
+        std::string history;
+        for (double r : report.residuals) history += fmt::format(" {:.2e}", r);
+        spdlog::debug("load factor {:.6g}: no convergence (residuals{}), step cut to {:.3g}",
+                      target, history, step);
+      }
       continue;
     }
     previous = x;
