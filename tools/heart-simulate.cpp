@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <optional>
 
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
@@ -33,6 +34,10 @@ int main(int argc, char** argv) {
   app.add_option("-o,--output", output, "Load path CSV")->required();
   app.add_option("--deformed", deformed, "Deformed mesh to write (.vtu)");
   app.add_option("--summary", summary, "Solver figures (quantity,value CSV)");
+  std::string initial_path;
+  app.add_option("--initial", initial_path,
+                 "Start from a deformed state (.vtu with point displacement_mm, as --deformed "
+                 "writes), to continue a load path; the first stage should begin at its loads");
   return tool.run(argc, argv, [&] {
     using namespace heart;
     // Every factorisation allocates and frees the same large buffers: keeping freed memory in
@@ -43,8 +48,18 @@ int main(int argc, char** argv) {
     const mech::StaticProblem problem = mech::read_static_problem(problem_path);
     TetMesh mesh = io::read_tet_mesh(mesh_path);
     const SurfaceMesh surfaces = io::read_surface(surfaces_path);
+    std::optional<Points> initial;
+    if (!initial_path.empty()) {
+      const TetMesh d = io::read_tet_mesh(initial_path);
+      const auto& u = require_array(d.point_data, "displacement_mm", 3,
+                                    static_cast<std::size_t>(mesh.points.cols()), initial_path);
+      initial = mesh.points;
+      for (Eigen::Index n = 0; n < mesh.points.cols(); ++n)
+        for (int k = 0; k < 3; ++k) (*initial)(k, n) += u.values[3 * n + k] * units::mm;
+    }
     const auto start = std::chrono::steady_clock::now();
-    const mech::StaticResult r = mech::run_static_problem(problem, mesh, surfaces, mesh_path);
+    const mech::StaticResult r = mech::run_static_problem(problem, mesh, surfaces, mesh_path,
+                                                          initial ? &*initial : nullptr);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     spdlog::info(

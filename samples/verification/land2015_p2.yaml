@@ -3,8 +3,12 @@
 # Isotropic Guccione, C = 10 kPa; the benchmark's material is incompressible: here the
 # nodal-pressure tetrahedron with K = 1000 C stands in for it. The base is fixed in all
 # directions (the common variant, as FEniCS pulse runs it).
+# element_fraction 0.0005: 0.05% of the volumetric energy per element (K/2000 = C/2) holds the
+# nodal-pressure tetrahedron's element-volume modes, which otherwise go unstable near the
+# fixed base of the resolution-3 ellipsoid at 3.6 kPa; at resolution 2 it moves the apex by
+# 0.04 mm at most.
 material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}
-volume: {treatment: nodal, K: 10 MPa}
+volume: {treatment: nodal, K: 10 MPa, element_fraction: 0.0005}
 fixed: [4]
 cavity: 1
 # The load path in 45 steps, stopping exactly at 2.8 and 3.85 kPa, where the reference gives

@@ -6,8 +6,12 @@
 # Active stress: the second Piola-Kirchhoff T_a f0 (x) f0 (energy T_a/2 (I4f - 1)), as FEniCS
 # pulse reproduces the benchmark. Transversely isotropic Guccione; nodal-pressure tetrahedron
 # with K = 1000 C; base fixed in all directions.
+# element_fraction 0.0005: 0.05% of the volumetric energy per element (K/2000 = C/2) holds the
+# nodal-pressure tetrahedron's element-volume modes, which otherwise go unstable near the
+# fixed base of the resolution-3 ellipsoid at 3.6 kPa; at resolution 2 it moves the apex by
+# 0.04 mm at most.
 material: {law: guccione, C: 2 kPa, bf: 8, bt: 2, bfs: 4}
-volume: {treatment: nodal, K: 2 MPa}
+volume: {treatment: nodal, K: 2 MPa, element_fraction: 0.0005}
 fixed: [4]
 cavity: 1
 stages:

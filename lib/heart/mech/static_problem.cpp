@@ -206,7 +206,8 @@ StaticProblem read_static_problem(const std::filesystem::path& path) {
 }
 
 StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
-                                const SurfaceMesh& surfaces, const std::string& source) {
+                                const SurfaceMesh& surfaces, const std::string& source,
+                                const Points* initial) {
   std::shared_ptr<IsochoricLaw> law;
   if (p.law == "guccione")
     law = std::make_shared<Guccione>(p.C, p.bf, p.bt, p.bfs);
@@ -256,7 +257,8 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_mm", name, c));
   result.path.set_columns(cols);
   StaticSolver solver(mech, p.newton);
-  Points x = mesh.points;
+  Points x = initial ? *initial : mesh.points;
+  if (x.cols() != mesh.points.cols()) fail_input("the initial state does not fit the mesh");
   StaticStage previous;
   for (std::size_t i = 0; i < p.stages.size(); ++i) {
     const StaticStage& s = p.stages[i];

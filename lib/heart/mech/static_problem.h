@@ -55,8 +55,10 @@ struct StaticResult {
 };
 
 // surfaces: cell tag, point mesh_point_id. The mesh's cell `fibre` is used when the law or an
-// active tension needs it.
+// active tension needs it. initial: positions to start from (a continued load path), or null
+// for the reference positions.
 StaticResult run_static_problem(const StaticProblem& problem, const TetMesh& mesh,
-                                const SurfaceMesh& surfaces, const std::string& mesh_source);
+                                const SurfaceMesh& surfaces, const std::string& mesh_source,
+                                const Points* initial = nullptr);
 
 }  // namespace heart::mech
