@@ -117,7 +117,8 @@ class StaticSolver {
  public:
   StaticSolver(Mechanics& problem, NewtonOptions options) : problem_(problem), options_(options) {}
 
-  // Newton at a fixed load factor from x (updated in place when it converges).
+  // Newton at a fixed load factor from x, which it moves in place (pass a copy to keep the
+  // start when the report says it did not converge).
   NewtonReport newton(Points& x, double lambda);
 
   // From lambda = 0 to 1 in `steps` equal steps, halving a step that fails (up to
