@@ -4,7 +4,8 @@ add_library(heart_test_support STATIC support/test_support.cpp)
 target_include_directories(heart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(heart_test_support PUBLIC heart GTest::gtest GTest::gtest_main)
 target_compile_definitions(heart_test_support PUBLIC
-  HEART_TOOLS_DIR="$<TARGET_FILE_DIR:heart-volumes>")
+  HEART_TOOLS_DIR="$<TARGET_FILE_DIR:heart-volumes>"
+  HEART_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # One test program per concern, mirroring lib/heart/.
 function(heart_test name)

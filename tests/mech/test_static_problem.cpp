@@ -52,33 +52,26 @@ TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
 }
 
 TEST(StaticProblem, LandProblem2CoarseRegression) {
-  // Resolution 1 (1,140 tetrahedra): the endocardial apex at 10 kPa. This is a regression
-  // value of this code on a coarse mesh (-25.63 mm), not a verified one: finer meshes and the
-  // independent references are in the README.
+  // The benchmark input itself at resolution 1 (1,140 tetrahedra): the apexes at 10 kPa. These
+  // are regression values of this code on a coarse mesh, not verified ones: finer meshes and
+  // the independent references are in the README.
   const auto land = phantom::land_ellipsoid(1);
-  const StaticResult r =
-      run_static_problem(parse_static_problem(kP2, "p2.yaml"), land.mesh, land.surfaces, "land");
-  const auto z = r.path.numbers("endo_apex_z_mm");
-  EXPECT_NEAR(z.back(), -25.63, 0.02);
-  EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -27.99, 0.02);
+  const StaticResult r = run_static_problem(
+      read_static_problem(HEART_SOURCE_DIR "/samples/verification/land2015_p2.yaml"), land.mesh,
+      land.surfaces, "land");
+  EXPECT_NEAR(r.path.numbers("endo_apex_z_mm").back(), -25.634, 0.002);
+  EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -28.012, 0.002);
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
 }
 
 TEST(StaticProblem, LandProblem1CoarseRegression) {
-  // The beam at 0.5 mm (480 tetrahedra), follower pressure on its bottom face (LU): the tip's z
-  // is 2.905 mm on this mesh (regression); finer meshes approach the codes' 4.0-4.2 mm.
+  // The benchmark input on the beam at 0.5 mm (480 tetrahedra), follower pressure on its
+  // bottom face (LU): the tip's z is 2.868 mm on this mesh (regression); finer meshes approach
+  // the codes' 4.0-4.2 mm.
   const auto beam = phantom::land_beam(0.5e-3);
-  const char* p1 = R"(material: {law: guccione, C: 2 kPa, bf: 8, bt: 2, bfs: 4}
-volume: {treatment: nodal, K: 2 MPa}
-fixed: [1]
-face: 2
-stages:
-  - {steps: 10, face_pressure: 0.004 kPa}
-probes:
-  tip: [10, 0.5, 1]
-)";
-  const StaticResult r =
-      run_static_problem(parse_static_problem(p1, "p1.yaml"), beam.mesh, beam.surfaces, "beam");
-  EXPECT_NEAR(r.path.numbers("tip_z_mm").back(), 2.905, 0.002);
+  const StaticResult r = run_static_problem(
+      read_static_problem(HEART_SOURCE_DIR "/samples/verification/land2015_p1.yaml"), beam.mesh,
+      beam.surfaces, "beam");
+  EXPECT_NEAR(r.path.numbers("tip_z_mm").back(), 2.868, 0.002);
   EXPECT_GT(r.lu_factorisations, 0);  // the follower face load is not symmetric
 }
