@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
         for (int k = 0; k < 3; ++k) (*initial)(k, n) += u.values[3 * n + k] * units::mm;
     }
     const auto start = std::chrono::steady_clock::now();
-    const mech::StaticResult r = mech::run_static_problem(problem, mesh, surfaces, mesh_path,
-                                                          initial ? &*initial : nullptr);
+    const mech::StaticResult r =
+        mech::run_static_problem(problem, mesh, surfaces, mesh_path, initial ? &*initial : nullptr);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     spdlog::info(
@@ -87,6 +87,7 @@ int main(int argc, char** argv) {
                               {"factorisations", double(r.factorisations)},
                               {"lu_factorisations", double(r.lu_factorisations)},
                               {"shifted_factorisations", double(r.shifted_factorisations)},
+                              {"cg_iterations", double(r.cg_iterations)},
                               {"assembly_s", r.assembly_seconds},
                               {"linear_solve_s", r.solve_seconds},
                               {"total_s", seconds}}));

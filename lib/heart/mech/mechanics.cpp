@@ -144,13 +144,47 @@ NewtonReport StaticSolver::dynamic_step(Points& x, const Inertia& inertia) {
 Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {
   const auto start = std::chrono::steady_clock::now();
   const auto& A = problem_.matrix().matrix();
-  ++report.factorisations;
   Eigen::VectorXd dx;
+  // The tangent changes little from one Newton iteration (and load step) to the next: CG
+  // preconditioned by the last unshifted Cholesky factor usually solves the new system in a
+  // few triangular solves, far cheaper than a factorisation on fine meshes. Negative curvature
+  // or slow convergence sends it back to a fresh factorisation.
+  if (problem_.symmetric() && reusable_factor_ && options_.reuse_iterations > 0) {
+    const double bnorm = rhs.norm();
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(rhs.size()), r = rhs;
+    Eigen::VectorXd z = cholesky_.solve(r), p = z;
+    double rz = r.dot(z);
+    bool converged = bnorm == 0;
+    for (int k = 0; k < options_.reuse_iterations && !converged; ++k) {
+      const Eigen::VectorXd Ap = A * p;
+      const double pAp = p.dot(Ap);
+      if (!(pAp > 0)) break;
+      const double a = rz / pAp;
+      x += a * p;
+      r -= a * Ap;
+      ++report.cg_iterations;
+      if (r.norm() <= 1e-11 * bnorm) {
+        converged = true;
+        break;
+      }
+      z = cholesky_.solve(r);
+      const double rz_next = r.dot(z);
+      p = z + (rz_next / rz) * p;
+      rz = rz_next;
+    }
+    if (converged) {
+      report.solve_seconds += seconds_since(start);
+      return x;
+    }
+  }
+  ++report.factorisations;
   bool done = false;
+  reusable_factor_ = false;
   if (problem_.symmetric()) {
     if (cholesky_.try_factorize(A)) {
       dx = cholesky_.solve(rhs);
       done = true;
+      reusable_factor_ = true;
     } else {
       // Not positive definite (the cavity pressure's -p d2V/dx2 can outweigh a soft wall far
       // from equilibrium): the shifted tangent K + tau I (Levenberg-Marquardt) still gives a
@@ -289,6 +323,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
   total_factorisations_ += report.factorisations;
   total_lu_factorisations_ += report.lu_factorisations;
   total_shifted_factorisations_ += report.shifted_factorisations;
+  total_cg_iterations_ += report.cg_iterations;
   assembly_seconds_ += report.assembly_seconds;
   solve_seconds_ += report.solve_seconds;
   return report;

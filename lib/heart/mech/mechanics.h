@@ -73,6 +73,9 @@ struct NewtonOptions {
   double load_tolerance = 1e-11;
   int max_iterations = 25;
   int max_step_cuts = 8;
+  // Conjugate gradients preconditioned by the last factorisation before refactorising: at most
+  // this many iterations (0: factorise every Newton iteration).
+  int reuse_iterations = 12;
 };
 
 struct NewtonReport {
@@ -81,6 +84,7 @@ struct NewtonReport {
   int factorisations = 0;
   int lu_factorisations = 0;       // of those, by LU (non-symmetric tangents)
   int shifted_factorisations = 0;  // Cholesky of K + tau I (indefinite tangents)
+  int cg_iterations = 0;           // preconditioned by an earlier factorisation
   std::vector<double> residuals;   // |R| per iteration (N)
   double assembly_seconds = 0, solve_seconds = 0;
 };
@@ -136,6 +140,7 @@ class StaticSolver {
   int total_factorisations() const { return total_factorisations_; }
   int total_lu_factorisations() const { return total_lu_factorisations_; }
   int total_shifted_factorisations() const { return total_shifted_factorisations_; }
+  int total_cg_iterations() const { return total_cg_iterations_; }
   double assembly_seconds() const { return assembly_seconds_; }
   double solve_seconds() const { return solve_seconds_; }
   double factor_nonzeros() { return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0; }
@@ -149,7 +154,8 @@ class StaticSolver {
   SparseCholesky cholesky_;
   SparseLU lu_;
   int total_iterations_ = 0, total_factorisations_ = 0, total_lu_factorisations_ = 0;
-  int total_shifted_factorisations_ = 0;
+  int total_shifted_factorisations_ = 0, total_cg_iterations_ = 0;
+  bool reusable_factor_ = false;
   double shift_ = 0;
   double load_scale_ = -1;
   double assembly_seconds_ = 0, solve_seconds_ = 0;

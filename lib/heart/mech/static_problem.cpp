@@ -289,6 +289,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   result.factorisations = solver.total_factorisations();
   result.lu_factorisations = solver.total_lu_factorisations();
   result.shifted_factorisations = solver.total_shifted_factorisations();
+  result.cg_iterations = solver.total_cg_iterations();
   result.assembly_seconds = solver.assembly_seconds();
   result.solve_seconds = solver.solve_seconds();
   result.factor_nonzeros = solver.factor_nonzeros();
