@@ -34,6 +34,7 @@ add_compile_options(-Wall -Wextra)
 
 add_subdirectory(lib/heart)
 add_subdirectory(tools)
+add_subdirectory(bench)
 
 # Not CTest's BUILD_TESTING: a dependency's config leaves it OFF in the cache.
 option(HEART_TESTS "Build the test suite" ON)

@@ -1,0 +1,3 @@
+# Benchmark programs (run by the scripts beside them; not tests).
+add_executable(eikonal_convergence eikonal_convergence.cpp)
+target_link_libraries(eikonal_convergence PRIVATE heart)
