@@ -69,22 +69,12 @@ Activation activate(const TetMesh& mesh, const SurfaceMesh* surfaces, const Onse
   for (const auto& [p, t] : onsets.points) prescribed.append(solver.point_onset(p, t));
   if (!onsets.regions.empty()) {
     if (!surfaces) fail_input("region onsets need --surfaces");
-    const auto& tag =
-        require_array(surfaces->cell_data, "tag", 1, surfaces->triangles.size(), "surfaces");
-    const auto& ids = require_array(surfaces->point_data, "mesh_point_id", 1,
-                                    static_cast<std::size_t>(surfaces->points.cols()), "surfaces");
     for (const auto& [region, t] : onsets.regions) {
-      std::size_t before = prescribed.nodes.size();
-      for (std::size_t f = 0; f < surfaces->triangles.size(); ++f)
-        if (tag.values[f] == region)
-          for (int v : surfaces->triangles[f]) {
-            const int id = static_cast<int>(ids.values[v]);
-            if (id < 0 || id >= mesh.points.cols())
-              fail_input("surfaces: mesh_point_id {} is not a mesh point", id);
-            prescribed.add_node(id, t);
-          }
-      if (prescribed.nodes.size() == before)
+      const auto nodes =
+          unique_nodes(tagged_mesh_triangles(*surfaces, region, mesh.points.cols(), "surfaces"));
+      if (nodes.empty())
         fail_input("surfaces: no triangles with tag {} for the onset region", region);
+      for (int v : nodes) prescribed.add_node(v, t);
     }
   }
   Activation a;
@@ -112,16 +102,10 @@ io::Table activation_summary(const Activation& a, const SurfaceMesh* surfaces) {
       {"APD_ms", a.apd / ms},
       {"restitution_beats", double(a.restitution_beats)}};
   if (surfaces && surfaces->cell_data.count("tag") && surfaces->point_data.count("mesh_point_id")) {
-    const auto& tag = surfaces->cell_data.at("tag").values;
-    const auto& ids = surfaces->point_data.at("mesh_point_id").values;
+    const auto n = static_cast<Eigen::Index>(a.depolarisation.size());
     for (const auto& [value, name] :
          {std::pair{1, "LV_endo"}, std::pair{2, "RV_endo"}, std::pair{3, "epi"}}) {
-      std::vector<int> nodes;
-      for (std::size_t f = 0; f < surfaces->triangles.size(); ++f)
-        if (tag[f] == value)
-          for (int v : surfaces->triangles[f]) nodes.push_back(static_cast<int>(ids[v]));
-      std::sort(nodes.begin(), nodes.end());
-      nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+      const auto nodes = unique_nodes(tagged_mesh_triangles(*surfaces, value, n, "surfaces"));
       if (nodes.empty()) continue;
       double m = 0;
       for (int v : nodes) m += a.depolarisation[v];

@@ -12,23 +12,9 @@ namespace heart {
 
 FibreField rule_based_fibres(const TetMesh& mesh, const SurfaceMesh& s, const FibreOptions& o,
                              const std::string& source) {
-  const auto& tag = require_array(s.cell_data, "tag", 1, s.triangles.size(), source).values;
-  const auto& ids = require_array(s.point_data, "mesh_point_id", 1,
-                                  static_cast<std::size_t>(s.points.cols()), source)
-                        .values;
   std::vector<int> nodes_of[5];
-  for (std::size_t f = 0; f < s.triangles.size(); ++f) {
-    const int t = static_cast<int>(tag[f]);
-    if (t < 1 || t > 4) continue;
-    for (int v : s.triangles[f]) nodes_of[t].push_back(static_cast<int>(ids[v]));
-  }
-  for (auto& n : nodes_of) {
-    std::sort(n.begin(), n.end());
-    n.erase(std::unique(n.begin(), n.end()), n.end());
-    for (int v : n)
-      if (v < 0 || v >= mesh.points.cols())
-        fail_input("{}: mesh_point_id {} is not a mesh point", source, v);
-  }
+  for (int t = 1; t <= 4; ++t)
+    nodes_of[t] = unique_nodes(tagged_mesh_triangles(s, t, mesh.points.cols(), source));
   if (nodes_of[1].empty())
     fail_input("{}: no LV endocardium (tag 1): heart-fibres needs tags 1 and 3", source);
   if (nodes_of[3].empty())
@@ -52,11 +38,15 @@ FibreField rule_based_fibres(const TetMesh& mesh, const SurfaceMesh& s, const Fi
   int n_ring = 0;
   if (auto it = s.point_data.find("valve"); it != s.point_data.end()) {
     const auto& valve = it->second.values;
+    const auto& ids = s.point_data.at("mesh_point_id").values;  // present: checked above
     const bool lv_rings =
         std::any_of(valve.begin(), valve.end(), [](double v) { return v == 1 || v == 2; });
     for (Eigen::Index i = 0; i < s.points.cols(); ++i)
-      if (lv_rings ? (valve[i] == 1 || valve[i] == 2) : valve[i] > 0)
+      if (lv_rings ? (valve[i] == 1 || valve[i] == 2) : valve[i] > 0) {
+        if (!(ids[i] >= 0 && ids[i] < static_cast<double>(mesh.points.cols())))
+          fail_input("{}: mesh_point_id {} is not a mesh point", source, ids[i]);
         base += mesh.points.col(static_cast<int>(ids[i])), ++n_ring;
+      }
   }
   if (!n_ring)
     fail_input("{}: no point array 'valve' marking the rings (heart-mesh writes it)", source);

@@ -93,17 +93,9 @@ class Reader {
   std::set<std::string> used_;
 };
 
-std::vector<Triangle> tagged_triangles(const SurfaceMesh& s, int tag, const std::string& source) {
-  const auto& tags = require_array(s.cell_data, "tag", 1, s.triangles.size(), source);
-  const auto& ids = require_array(s.point_data, "mesh_point_id", 1,
-                                  static_cast<std::size_t>(s.points.cols()), source);
-  std::vector<Triangle> out;
-  for (std::size_t f = 0; f < s.triangles.size(); ++f)
-    if (static_cast<int>(tags.values[f]) == tag) {
-      Triangle t;
-      for (int k = 0; k < 3; ++k) t[k] = static_cast<int>(ids.values[s.triangles[f][k]]);
-      out.push_back(t);
-    }
+std::vector<Triangle> tagged_triangles(const SurfaceMesh& s, int tag, Eigen::Index mesh_points,
+                                       const std::string& source) {
+  auto out = tagged_mesh_triangles(s, tag, mesh_points, source);
   if (out.empty()) fail_input("{}: no triangles with tag {}", source, tag);
   return out;
 }
@@ -226,18 +218,20 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   Constraints cons;
   cons.fixed.assign(3 * mesh.points.cols(), 0);
   for (int tag : p.fixed_tags)
-    for (const auto& t : tagged_triangles(surfaces, tag, source + " surfaces"))
+    for (const auto& t : tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"))
       for (int a : t)
         for (int i = 0; i < 3; ++i) cons.fixed[3 * a + i] = 1;
   std::vector<CavityLoad> cavities;
   std::vector<FaceLoad> faces;
   if (p.cavity_tag)
     cavities.push_back(
-        {repair_surface(mesh.points, tagged_triangles(surfaces, p.cavity_tag, "surfaces"), 0,
+        {repair_surface(mesh.points,
+                        tagged_triangles(surfaces, p.cavity_tag, mesh.points.cols(), "surfaces"), 0,
                         fmt::format("surfaces (tag {})", p.cavity_tag))
              .cavity,
          {}});
-  if (p.face_tag) faces.push_back({tagged_triangles(surfaces, p.face_tag, "surfaces"), {}});
+  if (p.face_tag)
+    faces.push_back({tagged_triangles(surfaces, p.face_tag, mesh.points.cols(), "surfaces"), {}});
   Mechanics mech(solid, cons, cavities, faces);
   // Probes: nearest nodes.
   std::vector<int> probe_nodes;

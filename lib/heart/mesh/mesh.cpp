@@ -15,6 +15,28 @@ std::vector<int> unique_nodes(const std::vector<Triangle>& triangles) {
   return v;
 }
 
+std::vector<Triangle> tagged_mesh_triangles(const SurfaceMesh& s, int tag, Eigen::Index mesh_points,
+                                            const std::string& source) {
+  const auto& tags = require_array(s.cell_data, "tag", 1, s.triangles.size(), source).values;
+  const auto& ids = require_array(s.point_data, "mesh_point_id", 1,
+                                  static_cast<std::size_t>(s.points.cols()), source)
+                        .values;
+  std::vector<Triangle> out;
+  for (std::size_t f = 0; f < s.triangles.size(); ++f) {
+    if (static_cast<int>(tags[f]) != tag) continue;
+    Triangle t;
+    for (int k = 0; k < 3; ++k) {
+      const double id = ids[s.triangles[f][k]];
+      if (!(id >= 0 && id < static_cast<double>(mesh_points)))
+        fail_input("{}: mesh_point_id {} is not a point of the mesh ({} points)", source, id,
+                   mesh_points);
+      t[k] = static_cast<int>(id);
+    }
+    out.push_back(t);
+  }
+  return out;
+}
+
 const DataArray& require_array(const ArrayMap& arrays, const std::string& name, int components,
                                std::size_t tuples, const std::string& source) {
   auto it = arrays.find(name);

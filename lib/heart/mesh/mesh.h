@@ -44,4 +44,10 @@ std::vector<int> unique_nodes(const std::vector<Triangle>& triangles);
 const DataArray& require_array(const ArrayMap& arrays, const std::string& name, int components,
                                std::size_t tuples, const std::string& source);
 
+// The triangles of a surfaces.vtp with cell tag `tag`, in the volume mesh's numbering (through
+// the point array mesh_point_id); empty if none has the tag. InputError naming `source` for a
+// missing array or an id that is not one of the mesh's `mesh_points` points.
+std::vector<Triangle> tagged_mesh_triangles(const SurfaceMesh& surfaces, int tag,
+                                            Eigen::Index mesh_points, const std::string& source);
+
 }  // namespace heart
