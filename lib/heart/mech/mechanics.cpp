@@ -254,6 +254,13 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
       report.iterations = it;
       break;
     }
+    if (it > 0) {
+      // The tangent at the accepted state, assembled only now that another iteration is due
+      // (its residual came with the line search).
+      start = std::chrono::steady_clock::now();
+      problem_.evaluate(x, lambda, nullptr, true);
+      report.assembly_seconds += seconds_since(start);
+    }
     const Eigen::VectorXd dx = K.extend(linear_solve(-R, report));
     const Eigen::VectorXd dx_free = K.restrict(dx);
     // s(alpha) = dx . R(x + alpha dx), the energy's slope along dx for conservative problems;
@@ -314,10 +321,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
     trial_energy = best_energy;
     x = trial;
     energy = trial_energy;
-    start = std::chrono::steady_clock::now();
-    problem_.evaluate(x, lambda, &Rfull, true);
-    report.assembly_seconds += seconds_since(start);
-    R = K.restrict(Rfull);
+    R = std::move(trial_R);
   }
   total_iterations_ += report.iterations;
   total_factorisations_ += report.factorisations;

@@ -123,16 +123,14 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
   // Current volumes and their gradients d_a = dv_e/dx_a = v_e F^-T g_a.
   std::vector<Eigen::Matrix<double, 3, 4>> dv(nc);
   std::vector<double> v(nc), vn(nodal ? nn : 0, 0.0);
-  std::vector<Eigen::Matrix3d> Finv(nc);
   double energy = 0;
   for (std::size_t c = 0; c < nc; ++c) {
     const auto X = cell_positions(x, mesh_.tets[c]);
     const Eigen::Matrix3d F = X * grad_[c];
     const double J = F.determinant();
     if (!(J > 0)) return kInf;
-    Finv[c] = F.inverse();
     v[c] = J * volume_[c];
-    dv[c] = v[c] * Finv[c].transpose() * grad_[c].transpose();
+    dv[c] = v[c] * F.inverse().transpose() * grad_[c].transpose();
     if (nodal)
       for (int a : mesh_.tets[c]) vn[a] += v[c] / 4;
     // Isochoric passive part and active stress.

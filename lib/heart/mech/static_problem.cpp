@@ -53,9 +53,8 @@ class Reader {
     } catch (const std::invalid_argument& e) {
       fail_input("{}:{}: '{}{}': {}", source_, line(n), prefix_, key, e.what());
     }
-    const double lo_si = units::parse_quantity(fmt::format("{} {}", lo, unit), unit);
-    const double hi_si = units::parse_quantity(fmt::format("{} {}", hi, unit), unit);
-    if (!(v >= lo_si && v <= hi_si))
+    const double to_si = units::parse_unit(unit).to_si;
+    if (!(v >= lo * to_si && v <= hi * to_si))
       fail_input("{}:{}: '{}{}' = {} is outside [{}, {}] {}", source_, line(n), prefix_, key,
                  n.as<std::string>(), lo, hi, unit);
     return v;
