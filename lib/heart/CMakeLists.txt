@@ -16,6 +16,7 @@ add_library(heart STATIC
   io/parameters.cpp
   io/vtk_files.cpp
   linalg/sparse_cholesky.cpp
+  mech/bcs.cpp
   mech/block_matrix.cpp
   mech/material.cpp
   mech/solid.cpp
