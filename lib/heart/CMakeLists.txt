@@ -5,6 +5,8 @@ add_library(heart STATIC
   cli/progress.cpp
   cli/tool.cpp
   core/units.cpp
+  circulation/ventricle_flow.cpp
+  circulation/windkessel.cpp
   ep/activation.cpp
   ep/eikonal.cpp
   fibres/laplace.cpp
