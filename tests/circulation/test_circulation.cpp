@@ -67,12 +67,16 @@ TEST(VentricleFlow, OutflowIsContinuousAndIncreasingAcrossThePhases) {
       const Outflow o = ventricle_outflow(c, s, P, t, dt);
       EXPECT_GT(o.q, last_q);
       // Continuous: no jump beyond the steeper side's slope.
-      if (last_q > -1e9) EXPECT_LE(o.q - last_q, 10 * std::max(o.dq, last_dq) * (1 + 1e-9));
+      if (last_q > -1e9) {
+        EXPECT_LE(o.q - last_q, 10 * std::max(o.dq, last_dq) * (1 + 1e-9));
+      }
       changes += o.phase != last;
       last_q = o.q, last_dq = o.dq, last = o.phase;
       // dq matches a finite difference inside each phase.
       const Outflow hi = ventricle_outflow(c, s, P + 1e-3, t, dt);
-      if (hi.phase == o.phase) EXPECT_NEAR((hi.q - o.q) / 1e-3, o.dq, 1e-6 * o.dq);
+      if (hi.phase == o.phase) {
+        EXPECT_NEAR((hi.q - o.q) / 1e-3, o.dq, 1e-6 * o.dq);
+      }
     }
     EXPECT_EQ(changes, 2);  // filling -> isovolumetric -> ejection, once each
     const Outflow eject = ventricle_outflow(c, s, 15e3, t, dt);

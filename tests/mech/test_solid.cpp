@@ -44,8 +44,9 @@ Eigen::MatrixXd dense(const BlockMatrix& K) {
 void check(Mechanics& problem, const Points& x, double lambda) {
   BlockMatrix& K = problem.matrix();
   Eigen::VectorXd R;
-  problem.evaluate(x, lambda, &R, true);
-  const Eigen::MatrixXd A = dense(K);
+  ASSERT_TRUE(std::isfinite(problem.evaluate(x, lambda, &R, true))) << "an element inverts";
+  Eigen::MatrixXd A = dense(K);
+  for (const auto& t : problem.low_rank()) A += t.w * t.u * t.u.transpose();
   const double h = 1e-9;  // m
   double force_err = 0, force_scale = 0, tangent_err = 0, tangent_scale = A.norm();
   for (Eigen::Index d = 0; d < x.size(); ++d) {
@@ -57,15 +58,16 @@ void check(Mechanics& problem, const Points& x, double lambda) {
     Eigen::VectorXd Rp, Rm;
     const double Ep = problem.evaluate(xp, lambda, &Rp, false);
     const double Em = problem.evaluate(xm, lambda, &Rm, false);
-    if (problem.symmetric()) {
+    ASSERT_TRUE(std::isfinite(Ep) && std::isfinite(Em)) << "an element inverts";
+    if (problem.conservative()) {
       force_err = std::max(force_err, std::abs((Ep - Em) / (2 * h) - R[d]));
       force_scale = std::max(force_scale, std::abs(R[d]));
     }
     const Eigen::VectorXd col = K.restrict((Rp - Rm) / (2 * h));
     tangent_err = std::max(tangent_err, (col - A.col(f)).cwiseAbs().maxCoeff());
   }
+  if (problem.conservative()) EXPECT_LT(force_err, 1e-5 * force_scale);
   if (problem.symmetric()) {
-    EXPECT_LT(force_err, 1e-5 * force_scale);
     EXPECT_LT((A - A.transpose()).norm(), 1e-10 * tangent_scale);
   }
   EXPECT_LT(tangent_err, 1e-5 * A.cwiseAbs().maxCoeff());
@@ -130,4 +132,99 @@ TEST(Solid, CavityAndFacePressureTangents) {
     EXPECT_FALSE(problem.symmetric());
     check(problem, perturbed(m.points, 2e-4, 9), 0.7);
   }
+}
+
+namespace {
+
+// sigma = s0 tanh(5 e): a stand-in for the BCS step with a nonlinear stress and its slope.
+class TanhFibre final : public FibreStress {
+ public:
+  void stress(int cell, double e, double& sigma, double& dsigma) const override {
+    const double s0 = 30e3 * (1 + 0.01 * (cell % 7)), t = std::tanh(5 * e);
+    sigma = s0 * t;
+    dsigma = 5 * s0 * (1 - t * t);
+  }
+};
+
+std::vector<Triangle> tagged(const phantom::TaggedMesh& land, int wanted) {
+  std::vector<Triangle> out;
+  const auto& tag = land.surfaces.cell_data.at("tag").values;
+  const auto& id = land.surfaces.point_data.at("mesh_point_id").values;
+  for (std::size_t f = 0; f < land.surfaces.triangles.size(); ++f) {
+    Triangle t;
+    for (int k = 0; k < 3; ++k) t[k] = static_cast<int>(id[land.surfaces.triangles[f][k]]);
+    if (tag[f] == wanted) out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(Solid, FibreStressViscosityAndContactTangents) {
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m),
+              {VolumeTreatment::nodal, 1e6});
+  solid.set_viscosity(200, 5e-3, perturbed(m.points, 1e-4, 11));
+  // Contact: every tenth node may move 0.05 mm outward (radially) at most; the perturbation
+  // pushes some of them through.
+  for (int n = 0; n < m.points.cols(); n += 10) {
+    Eigen::Vector3d r = m.points.col(n);
+    r.z() = 0;
+    if (r.norm() == 0) continue;
+    fx.constraints.contact.nodes.push_back(n);
+    fx.constraints.contact.normals.push_back(r.normalized());
+    fx.constraints.contact.gap.push_back(5e-5);
+    fx.constraints.contact.stiffness.push_back(50);
+  }
+  {
+    Mechanics problem(solid, fx.constraints, {}, {});
+    EXPECT_TRUE(problem.conservative());
+    check(problem, perturbed(m.points, 2e-4, 13), 1.0);
+  }
+  const TanhFibre law;
+  solid.set_fibre_stress(&law);
+  Mechanics problem(solid, fx.constraints, {}, {});
+  EXPECT_FALSE(problem.conservative());
+  EXPECT_TRUE(problem.symmetric());
+  check(problem, perturbed(m.points, 2e-4, 13), 1.0);
+}
+
+TEST(Solid, VolumeDependentCavityPressure) {
+  // P = P0 - k (V - V0): its energy, forces and the tangent with its rank-one term; and a
+  // Newton solve through the Woodbury update ends where the fixed-pressure problem at the
+  // final pressure does.
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  for (std::size_t d = 0; d < fx.constraints.fixed.size(); ++d) fx.constraints.fixed[d] = 0;
+  for (const auto& t : tagged(fx.land, 4))
+    for (int a : t)
+      for (int i = 0; i < 3; ++i) fx.constraints.fixed[3 * a + i] = 1;
+  const Solid solid(m, std::make_shared<Guccione>(10e3, 1, 1, 1), frames(m),
+                    {VolumeTreatment::nodal, 1e6});
+  const Cavity cavity = repair_surface(m.points, tagged(fx.land, 1), 0, "endo").cavity;
+  const double V0 = cavity_volume(cavity, m.points), P0 = 3e3, k = 2e3 / (0.02 * V0);
+  CavityLoad load{cavity, {}, [=](double V) {
+                    const double d = V - V0;
+                    return VolumePressure{P0 - k * d, -k, -(P0 * d - 0.5 * k * d * d)};
+                  }};
+  Mechanics problem(solid, fx.constraints, {load}, {});
+  check(problem, perturbed(m.points, 2e-4, 7), 1.0);
+  ASSERT_EQ(problem.low_rank().size(), 1u);
+  Points x = m.points;
+  StaticSolver solver(problem, {});
+  const NewtonReport r = solver.newton(x, 1.0);
+  ASSERT_TRUE(r.converged);
+  EXPECT_LT(r.iterations, 12);
+  const double V = cavity_volume(cavity, x), P = P0 - k * (V - V0);
+  EXPECT_GT(V, 1.005 * V0);
+  EXPECT_LT(P, 0.9 * P0);  // the volume law matters
+  EXPECT_NEAR(problem.cavity_pressures()[0], P, 1e-9 * P0);
+  Mechanics fixed(solid, fx.constraints, {CavityLoad{cavity, {P, P}}}, {});
+  Points y = x;
+  StaticSolver check_solver(fixed, {});
+  const NewtonReport r2 = check_solver.newton(y, 1.0);
+  EXPECT_TRUE(r2.converged);
+  EXPECT_LE(r2.iterations, 1);
+  EXPECT_LT((y - x).cwiseAbs().maxCoeff(), 1e-9 * units::mm);
 }

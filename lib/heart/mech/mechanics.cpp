@@ -2,7 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include <Eigen/Geometry>
+#include <Eigen/Dense>
 
 #include <chrono>
 #include <cmath>
@@ -53,6 +53,11 @@ Mechanics::Mechanics(const Solid& solid, Constraints constraints, std::vector<Ca
   if (constraints_.springs.nodes.size() != constraints_.springs.stiffness.size())
     fail_runtime("springs: {} nodes, {} stiffnesses", constraints_.springs.nodes.size(),
                  constraints_.springs.stiffness.size());
+  const auto& c = constraints_.contact;
+  if (c.nodes.size() != c.normals.size() || c.nodes.size() != c.gap.size() ||
+      c.nodes.size() != c.stiffness.size())
+    fail_runtime("contact: {} nodes, {} normals, {} gaps, {} stiffnesses", c.nodes.size(),
+                 c.normals.size(), c.gap.size(), c.stiffness.size());
 }
 
 double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, bool tangent) {
@@ -61,10 +66,22 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
   if (tangent) K_.set_zero();
   double energy = solid_.evaluate(x, R, tangent ? &K_ : nullptr, active_.at(lambda));
   if (!std::isfinite(energy)) return kInf;
-  for (const auto& c : cavities_) {
-    const double p = c.pressure.at(lambda);
+  if (tangent) low_rank_.clear();
+  pressures_.assign(cavities_.size(), 0.0);
+  for (std::size_t ci = 0; ci < cavities_.size(); ++ci) {
+    const CavityLoad& c = cavities_[ci];
+    double p = c.pressure.at(lambda);
+    if (c.pressure_of_volume) {
+      const VolumePressure vp = c.pressure_of_volume(cavity_volume(c.cavity, x));
+      p = vp.P;
+      energy += vp.energy;
+      if (tangent && vp.dPdV < 0)
+        low_rank_.push_back({K_.restrict(cavity_volume_gradient(c.cavity, x)), -vp.dPdV});
+    } else {
+      energy -= p * cavity_volume(c.cavity, x);
+    }
+    pressures_[ci] = p;
     if (p == 0) continue;
-    energy -= p * cavity_volume(c.cavity, x);
     if (R) *R -= p * cavity_volume_gradient(c.cavity, x);
     if (tangent) {
       const Eigen::SparseMatrix<double> H = cavity_volume_hessian(c.cavity, x);
@@ -102,6 +119,16 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
     energy += 0.5 * s.stiffness[i] * d.squaredNorm();
     if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
     if (tangent) K_.add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
+  }
+  const auto& contact = constraints_.contact;
+  for (std::size_t i = 0; i < contact.nodes.size(); ++i) {
+    const int n = contact.nodes[i];
+    const Eigen::Vector3d& nv = contact.normals[i];
+    const double d = (x.col(n) - solid_.mesh().points.col(n)).dot(nv) - contact.gap[i];
+    if (d <= 0) continue;
+    energy += 0.5 * contact.stiffness[i] * d * d;
+    if (R) R->segment<3>(3 * n) += contact.stiffness[i] * d * nv;
+    if (tangent) K_.add(n, n, contact.stiffness[i] * nv * nv.transpose());
   }
   if (inertia_) {
     const Inertia& in = *inertia_;
@@ -141,22 +168,69 @@ NewtonReport StaticSolver::dynamic_step(Points& x, const Inertia& inertia) {
   return report;
 }
 
+namespace {
+
+// Solves (A + U W U') x = b from a solver of A by the Sherman-Morrison-Woodbury formula:
+// x = y - Z (W^-1 + U' Z)^-1 U' y with y = A^-1 b, Z = A^-1 U (m extra solves, done once).
+class LowRankSolve {
+ public:
+  template <class Solve>
+  LowRankSolve(const Solve& solve, const std::vector<LowRankTerm>& terms) : terms_(terms) {
+    const int m = static_cast<int>(terms.size());
+    if (m == 0) return;
+    Z_.resize(terms[0].u.size(), m);
+    for (int i = 0; i < m; ++i) Z_.col(i) = solve(terms[i].u);
+    Eigen::MatrixXd cap(m, m);
+    for (int i = 0; i < m; ++i)
+      for (int j = 0; j < m; ++j)
+        cap(i, j) = terms[i].u.dot(Z_.col(j)) + (i == j ? 1 / terms[i].w : 0);
+    cap_ = cap.partialPivLu();
+  }
+  // y = A^-1 b in, (A + U W U')^-1 b out.
+  void correct(Eigen::VectorXd& y) const {
+    if (terms_.empty()) return;
+    Eigen::VectorXd uy(terms_.size());
+    for (std::size_t i = 0; i < terms_.size(); ++i) uy[i] = terms_[i].u.dot(y);
+    y -= Z_ * cap_.solve(uy);
+  }
+  // (A + U W U') p from A p.
+  void apply(const Eigen::VectorXd& p, Eigen::VectorXd& Ap) const {
+    for (const auto& t : terms_) Ap += t.w * t.u.dot(p) * t.u;
+  }
+
+ private:
+  const std::vector<LowRankTerm>& terms_;
+  Eigen::MatrixXd Z_;
+  Eigen::PartialPivLU<Eigen::MatrixXd> cap_;
+};
+
+}  // namespace
+
 Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {
   const auto start = std::chrono::steady_clock::now();
   const auto& A = problem_.matrix().matrix();
+  const auto& low_rank = problem_.low_rank();
   Eigen::VectorXd dx;
   // The tangent changes little from one Newton iteration (and load step) to the next: CG
   // preconditioned by the last unshifted Cholesky factor usually solves the new system in a
   // few triangular solves, far cheaper than a factorisation on fine meshes. Negative curvature
-  // or slow convergence sends it back to a fresh factorisation.
+  // or slow convergence sends it back to a fresh factorisation. Low-rank terms enter the
+  // operator exactly and the preconditioner by Woodbury on the old factor.
   if (problem_.symmetric() && reusable_factor_ && options_.reuse_iterations > 0) {
+    const LowRankSolve pre([&](const Eigen::VectorXd& b) { return cholesky_.solve(b); }, low_rank);
+    auto precondition = [&](const Eigen::VectorXd& r) {
+      Eigen::VectorXd z = cholesky_.solve(r);
+      pre.correct(z);
+      return z;
+    };
     const double bnorm = rhs.norm();
     Eigen::VectorXd x = Eigen::VectorXd::Zero(rhs.size()), r = rhs;
-    Eigen::VectorXd z = cholesky_.solve(r), p = z;
+    Eigen::VectorXd z = precondition(r), p = z;
     double rz = r.dot(z);
     bool converged = bnorm == 0;
     for (int k = 0; k < options_.reuse_iterations && !converged; ++k) {
-      const Eigen::VectorXd Ap = A * p;
+      Eigen::VectorXd Ap = A * p;
+      pre.apply(p, Ap);
       const double pAp = p.dot(Ap);
       if (!(pAp > 0)) break;
       const double a = rz / pAp;
@@ -167,7 +241,7 @@ Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonRep
         converged = true;
         break;
       }
-      z = cholesky_.solve(r);
+      z = precondition(r);
       const double rz_next = r.dot(z);
       p = z + (rz_next / rz) * p;
       rz = rz_next;
@@ -180,9 +254,14 @@ Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonRep
   ++report.factorisations;
   bool done = false;
   reusable_factor_ = false;
+  auto solve_with = [&](const auto& solver) {
+    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return solver.solve(b); }, low_rank);
+    dx = solver.solve(rhs);
+    lr.correct(dx);
+  };
   if (problem_.symmetric()) {
     if (cholesky_.try_factorize(A)) {
-      dx = cholesky_.solve(rhs);
+      solve_with(cholesky_);
       done = true;
       reusable_factor_ = true;
     } else {
@@ -194,7 +273,7 @@ Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonRep
       for (double tau = std::max(1e-8 * d, 0.1 * shift_); tau < d && !done; tau *= 10) {
         ++report.factorisations;
         if (cholesky_.try_factorize(A, tau)) {
-          dx = cholesky_.solve(rhs);
+          solve_with(cholesky_);
           done = true;
           shift_ = tau;
           ++report.shifted_factorisations;
@@ -206,7 +285,7 @@ Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonRep
     // Non-symmetric (open-face follower loads), or a shift did not help: LU.
     ++report.lu_factorisations;
     lu_.factorize(A);
-    dx = lu_.solve(rhs);
+    solve_with(lu_);
   }
   report.solve_seconds += seconds_since(start);
   return dx;
@@ -307,7 +386,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
     }
     // A conservative problem must also go down in energy (Armijo), which the secant search
     // alone does not ensure far from equilibrium; halve until it does.
-    if (problem_.symmetric() && s0 < 0) {
+    if (problem_.conservative() && s0 < 0) {
       const double slack = 1e-13 * std::abs(energy);
       for (int k = 0; k < 20 && !(best_energy <= energy + 1e-4 * best_alpha * s0 + slack); ++k) {
         best_alpha *= 0.5;

@@ -81,6 +81,34 @@ void Solid::set_active_tension(std::vector<double> Ta) {
   active_ = std::move(Ta);
 }
 
+void Solid::set_fibre_stress(const FibreStress* law) {
+  if (law && frames_.size() != mesh_.tets.size())
+    fail_input("an active fibre stress needs the cell fibres");
+  fibre_stress_ = law;
+}
+
+void Solid::set_viscosity(double eta, double dt, const Points& x_n) {
+  viscosity_ = eta > 0 ? eta / dt : 0;
+  strain_n_.clear();
+  if (viscosity_ == 0) return;
+  strain_n_.resize(mesh_.tets.size());
+  for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
+    const Eigen::Matrix3d F = cell_positions(x_n, mesh_.tets[c]) * grad_[c];
+    strain_n_[c] = to_voigt(0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity()));
+  }
+}
+
+std::vector<double> Solid::fibre_strains(const Points& x) const {
+  if (frames_.size() != mesh_.tets.size()) fail_input("fibre strains need the cell fibres");
+  std::vector<double> e(mesh_.tets.size());
+  for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
+    const Eigen::Matrix3d F = cell_positions(x, mesh_.tets[c]) * grad_[c];
+    const Eigen::Vector3d f = F * frames_[c].row(0).transpose();
+    e[c] = 0.5 * (f.squaredNorm() - 1);
+  }
+  return e;
+}
+
 double Solid::reference_volume() const {
   double v = 0;
   for (double V : volume_) v += V;
@@ -143,10 +171,24 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
     if (!std::isfinite(W)) return kInf;
     double We = W;
     const double Ta = active_scale * active_[c];
-    if (Ta != 0) {
+    if (Ta != 0 || fibre_stress_) {
       const Eigen::Vector3d f0 = R.row(0).transpose();
-      We += 0.5 * Ta * (f0.dot(C * f0) - 1);
-      S += Ta * to_voigt(f0 * f0.transpose());
+      const Sym6 a = to_voigt(f0 * f0.transpose());
+      const double e1d = 0.5 * (f0.dot(C * f0) - 1);
+      We += Ta * e1d;
+      S += Ta * a;
+      if (fibre_stress_) {
+        double sigma = 0, dsigma = 0;
+        fibre_stress_->stress(static_cast<int>(c), e1d, sigma, dsigma);
+        S += sigma * a;
+        if (K) CC += dsigma * a * a.transpose();
+      }
+    }
+    if (viscosity_ > 0) {
+      const Sym6 dE = to_voigt(0.5 * (C - I3)) - strain_n_[c];
+      We += 0.5 * viscosity_ * dE.dot(voigt_weights().cwiseProduct(dE));
+      S += viscosity_ * dE;
+      if (K) CC.diagonal() += viscosity_ * voigt_weights().cwiseInverse();
     }
     We += ew * vol.U(J);
     energy += volume_[c] * We;

@@ -25,6 +25,16 @@ namespace heart::mech {
 
 enum class VolumeTreatment { nodal, element };
 
+// An active fibre stress law: per cell, the second Piola-Kirchhoff stress sigma f0 (x) f0 as a
+// function of the fibre strain e_1D = (f0' C f0 - 1)/2, with dsigma/de_1D (the BCS law's
+// backward Euler step, say). It has no energy in closed form, so a solid with one is not
+// conservative for the line search.
+class FibreStress {
+ public:
+  virtual ~FibreStress() = default;
+  virtual void stress(int cell, double e1d, double& sigma, double& dsigma) const = 0;
+};
+
 struct SolidOptions {
   VolumeTreatment volume = VolumeTreatment::nodal;
   double bulk_modulus = 0;  // K of U(J) = K/2 (J - 1)^2, Pa
@@ -51,6 +61,14 @@ class Solid {
                   double active_scale = 1) const;
 
   void set_active_tension(std::vector<double> Ta);  // per cell, Pa
+  // nullptr for none; the law must outlive the solid's use of it.
+  void set_fibre_stress(const FibreStress* law);
+  bool conservative() const { return fibre_stress_ == nullptr; }
+  // Kelvin-Voigt matrix viscosity over one backward Euler step from x_n: the second
+  // Piola-Kirchhoff stress eta (E - E_n)/dt, the potential eta/(2 dt) |E - E_n|^2. eta = 0: none.
+  void set_viscosity(double eta, double dt, const Points& x_n);
+  // e_1D per cell at x.
+  std::vector<double> fibre_strains(const Points& x) const;
   double reference_volume() const;
 
  private:
@@ -62,6 +80,9 @@ class Solid {
   std::vector<double> volume_;                     // V_e
   std::vector<double> node_volume_;                // V_n
   std::vector<double> active_;                     // T_a per cell
+  const FibreStress* fibre_stress_ = nullptr;
+  double viscosity_ = 0;        // eta / dt, Pa
+  std::vector<Sym6> strain_n_;  // E_n per cell (engineering shears), with viscosity
   // Per node, the patch of nodes of its cells (sorted), and per cell around it the patch slots
   // of the cell's four nodes.
   std::vector<int> patch_ptr_, patch_;
