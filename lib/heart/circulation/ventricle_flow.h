@@ -11,6 +11,8 @@
 //
 // The Windkessel is fed the aortic (pulmonary) valve flow K_ar (P_v - P_ar)+, which is zero
 // at the valve's opening; the paper feeds it eq. 4's whole q, whose K_iso part would jump in.
+// Should the Windkessel's closed-valve pressure fall below the atrial pressure, the
+// isovolumetric branch is empty (both valves open at once): the valve opens at P_at.
 //
 // Atrial pressure: two sigmoids (Billet 2010, as the paper), the atrial kick at the end of
 // diastole: P_at(t) = P_0 + (P_max - P_0) (S((t - t_up)/w) - S((t - t_down)/w)), S the
@@ -56,6 +58,16 @@ struct Outflow {
 // From the state at the start of a step of length dt ending at t_in_beat.
 Outflow ventricle_outflow(const VentricleCirculation& c, const VentricleState& s, double P_v,
                           double t_in_beat, double dt);
+
+// The inverse, for an implicit coupling: the pressure at which the outflow balances the change
+// of volume over the step, q(P) = -(V - V_n)/dt, with dP/dV (< 0) and the potential
+// Phi(V) = dt (P q - Psi(P)), Psi(P) = integral of q from P_at to P, for which Phi' = -P: the
+// mechanics with this cavity pressure stays conservative.
+struct VolumeClosure {
+  double P = 0, dPdV = 0, energy = 0;
+};
+VolumeClosure pressure_for_volume(const VentricleCirculation& c, const VentricleState& s, double V,
+                                  double V_n, double t_in_beat, double dt);
 
 // The state at the end of the step, once P_v has converged.
 VentricleState ventricle_advance(const VentricleCirculation& c, const VentricleState& s,
