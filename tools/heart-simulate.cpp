@@ -1,50 +1,184 @@
-// heart-simulate: the mechanics of the heart. This version runs static problems (--static):
-// the verification problems of the FEM core; the beat (issue 5) comes next.
+// heart-simulate: the mechanics of the heart. The heart beat (BCS electromechanics with valves,
+// Windkessel and pericardium; --params), and static problems (--static), the verification
+// problems of the FEM core.
 #include <malloc.h>
 #include <spdlog/spdlog.h>
 
 #include <chrono>
 #include <optional>
 
+#include "heart/beat/beat.h"
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/csv.h"
+#include "heart/io/parameters.h"
 #include "heart/io/vtk_files.h"
 #include "heart/mech/static_problem.h"
+
+namespace {
+
+using namespace heart;
+
+// Every factorisation allocates and frees the same large buffers: keeping freed memory in the
+// process instead of returning it to the kernel (glibc's default for blocks over 128 kB) saves
+// the page faults, a third of the run time on this machine.
+void keep_freed_memory() {
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+}
+
+struct BeatArguments {
+  std::string params, series, summary;
+  int every = 1, beats = 1;
+  bool plain_p1 = false;
+};
+
+void run_beat(const BeatArguments& a, const std::string& mesh_path,
+              const std::string& surfaces_path, const std::string& output) {
+  keep_freed_memory();
+  const io::Parameters params = a.params.empty()
+                                    ? io::Parameters(beat::beat_schema())
+                                    : io::read_parameters(a.params, beat::beat_schema());
+  const beat::BeatParameters bp = beat::beat_parameters(params);
+  const TetMesh mesh = io::read_tet_mesh(mesh_path);
+  const SurfaceMesh surfaces = io::read_surface(surfaces_path);
+  cli::OutputFiles out;
+  beat::BeatOptions options;
+  options.beats = a.beats;
+  options.plain_p1 = a.plain_p1;
+  if (a.every < 1) fail_input("--every must be at least 1");
+  std::vector<io::SeriesEntry> frames;
+  std::filesystem::path series_dir;
+  TetMesh frame = mesh;
+  auto write_frame = [&](int step, double t, const Points& x) {
+    if (a.series.empty() || step % a.every != 0) return;
+    DataArray u{3, false, {}};
+    for (Eigen::Index n = 0; n < mesh.points.cols(); ++n)
+      for (int k = 0; k < 3; ++k) u.values.push_back((x(k, n) - mesh.points(k, n)) / units::mm);
+    frame.point_data["displacement_mm"] = std::move(u);
+    const std::filesystem::path pvd(a.series);
+    const auto name = pvd.parent_path() / fmt::format("{}_{:05d}.vtu", pvd.stem().string(), step);
+    io::write_tet_mesh(out.add(name), frame);
+    frames.push_back({t, name});
+  };
+  write_frame(0, 0, mesh.points);
+  options.on_step = write_frame;
+  const beat::BeatResult r = beat::simulate_beat(mesh, surfaces, bp, options, mesh_path);
+  const auto& s = r.summary;
+  const char* names[2] = {"LV", "RV"};
+  for (int v = 0; v < s.ventricles; ++v)
+    spdlog::info(
+        "{}: EDV {:.2f} mL, ESV {:.2f} mL, EF {:.1f}%, peak pressure {:.2f} kPa ({:.0f} "
+        "mmHg), stroke work {:.3f} J, power {:.2f} W; end volume {:+.2f}% of EDV",
+        names[v], s.EDV[v] / units::mL, s.ESV[v] / units::mL, 100 * s.EF[v],
+        s.peak_P[v] / units::kPa, s.peak_P[v] / units::mmHg, s.stroke_work[v], s.power[v],
+        100 * s.volume_return[v]);
+  if (a.beats > 1) spdlog::info("beat-to-beat change of EDV and ESV: {:.3g}%", 100 * s.beat_change);
+  spdlog::info(
+      "{} tetrahedra, {} steps: {} Newton iterations ({:.2f} per step), {} "
+      "factorisations, largest final residual {:.2e} N; {:.1f} s (assembly {:.1f} s, "
+      "linear solves {:.1f} s)",
+      mesh.tets.size(), s.steps, s.newton_iterations, double(s.newton_iterations) / s.steps,
+      s.factorisations, s.max_final_residual, s.seconds, s.assembly_seconds, s.solve_seconds);
+  io::write_csv(out.add(output), r.curves);
+  if (!a.series.empty())
+    io::write_pvd(out.add(a.series), frames, std::filesystem::path(a.series).parent_path());
+  if (!a.summary.empty()) {
+    std::vector<std::pair<std::string, double>> rows = {{"tetrahedra", double(mesh.tets.size())}};
+    for (int v = 0; v < s.ventricles; ++v) {
+      const std::string n = names[v];
+      rows.insert(rows.end(), {{"EDV_" + n + "_mL", s.EDV[v] / units::mL},
+                               {"ESV_" + n + "_mL", s.ESV[v] / units::mL},
+                               {"EF_" + n, s.EF[v]},
+                               {"peak_P_" + n + "_kPa", s.peak_P[v] / units::kPa},
+                               {"stroke_work_" + n + "_J", s.stroke_work[v]},
+                               {"power_" + n + "_W", s.power[v]},
+                               {"volume_return_" + n, s.volume_return[v]}});
+    }
+    rows.insert(rows.end(), {{"beat_change", s.beat_change},
+                             {"steps", double(s.steps)},
+                             {"newton_iterations", double(s.newton_iterations)},
+                             {"factorisations", double(s.factorisations)},
+                             {"max_final_residual_N", s.max_final_residual},
+                             {"assembly_s", s.assembly_seconds},
+                             {"linear_solve_s", s.solve_seconds},
+                             {"total_s", s.seconds}});
+    io::write_csv(out.add(a.summary), io::quantity_table(rows));
+  }
+  out.commit();
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   heart::cli::Tool tool(
       "heart-simulate",
-      "Static large-deformation mechanics on a tetrahedral mesh (--static PROBLEM.yaml):\n"
-      "Guccione or Mooney-Rivlin matrix, nodal-pressure (Bonet-Burton) or plain P1 volumetric\n"
-      "term, cavity pressure (closed at the valve rings) or follower pressure on an open face,\n"
-      "active fibre tension, fixed surfaces; load stages solved by Newton with line search.\n"
-      "Writes the load path with the probe positions (CSV) and, with --deformed, the mesh with\n"
-      "the point array displacement_mm.",
+      "The heart beat (default): the Bestel-Clement-Sorine active fibre law driven by the\n"
+      "activation and repolarisation times, Mooney-Rivlin matrix with viscosity, one\n"
+      "circulation per ventricle (valves, 4-element Windkessel, atrial kick), base springs and\n"
+      "pericardium; implicit in time, pressures coupled implicitly. Writes curves.csv (volumes,\n"
+      "pressures, flows, phases per step), the beat's summary on stderr, and with --series the\n"
+      "deformed meshes. --print-defaults writes the parameter schema.\n"
+      "Static problems (--static PROBLEM.yaml): Guccione or Mooney-Rivlin, cavity or open-face\n"
+      "pressure, active tension, fixed surfaces, load stages; writes the load path (CSV) and,\n"
+      "with --deformed, the mesh with the point array displacement_mm.",
+      "  heart-simulate --print-defaults params.yaml\n"
+      "  heart-simulate --mesh mesh.vtu --surfaces surfaces.vtp --params params.yaml -o "
+      "curves.csv\n"
       "  heart-simulate --static samples/verification/land2015_p2.yaml --mesh land.vtu \\\n"
       "                 --surfaces land_surfaces.vtp -o p2.csv --deformed p2.vtu");
   auto& app = tool.app();
   std::string problem_path, mesh_path, surfaces_path, output, deformed, summary;
-  app.add_option("--static", problem_path, "Static problem (YAML)")->required();
-  app.add_option("--mesh", mesh_path, "mesh.vtu")->required();
-  app.add_option("--surfaces", surfaces_path, "surfaces.vtp (cell tag, point mesh_point_id)")
-      ->required();
-  app.add_option("-o,--output", output, "Load path CSV")->required();
+  auto* static_opt =
+      app.add_option("--static", problem_path, "Static problem (YAML) instead of the beat");
+  BeatArguments beat_args;
+  std::string defaults_path;
+  app.add_option("--print-defaults", defaults_path,
+                 "Write every beat parameter (unit, bounds, Table 1 range, default) to this "
+                 "YAML file and stop")
+      ->excludes(static_opt);
+  app.add_option("--params", beat_args.params, "Beat parameters (YAML; defaults for the rest)")
+      ->excludes(static_opt);
+  app.add_option("--series", beat_args.series, "Deformed meshes over the beat (.pvd)")
+      ->excludes(static_opt);
+  app.add_option("--every", beat_args.every, "Write every K-th step to the series")
+      ->excludes(static_opt);
+  app.add_option("--beats", beat_args.beats, "Number of beats")->excludes(static_opt);
+  app.add_flag("--plain-p1", beat_args.plain_p1,
+               "The paper's plain tetrahedra (K/2 (J-1)^2 per element, which locks) instead of the "
+               "nodal-pressure solid")
+      ->excludes(static_opt);
+  app.add_option("--mesh", mesh_path,
+                 "mesh.vtu (beat: cell fibre, point activation_ms and repolarisation_ms)");
+  app.add_option("--surfaces", surfaces_path, "surfaces.vtp (cell tag, point mesh_point_id)");
+  app.add_option("-o,--output", output, "curves.csv (beat) or the load path CSV (static)");
   app.add_option("--deformed", deformed, "Deformed mesh to write (.vtu)");
-  app.add_option("--summary", summary, "Solver figures (quantity,value CSV)");
+  app.add_option("--summary", summary, "Summary figures (quantity,value CSV)");
   std::string initial_path;
   app.add_option("--initial", initial_path,
                  "Start from a deformed state (.vtu with point displacement_mm, as --deformed "
                  "writes), to continue a load path; the first stage should begin at its loads");
   return tool.run(argc, argv, [&] {
-    using namespace heart;
-    // Every factorisation allocates and frees the same large buffers: keeping freed memory in
-    // the process instead of returning it to the kernel (glibc's default for blocks over
-    // 128 kB) saves the page faults, a third of the run time on this machine.
-    mallopt(M_MMAP_THRESHOLD, 1 << 30);
-    mallopt(M_TRIM_THRESHOLD, 1 << 30);
+    if (!defaults_path.empty()) {
+      cli::OutputFiles out;
+      io::write_parameters(out.add(defaults_path), io::Parameters(beat::beat_schema()));
+      out.commit();
+      return;
+    }
+    for (const auto& [value, flag] :
+         {std::pair{&mesh_path, "--mesh"}, std::pair{&surfaces_path, "--surfaces"},
+          std::pair{&output, "-o"}})
+      if (value->empty()) fail_input("{} is required", flag);
+    if (problem_path.empty()) {
+      beat_args.summary = summary;
+      if (!deformed.empty() || !initial_path.empty())
+        fail_input("--deformed and --initial belong to --static problems");
+      run_beat(beat_args, mesh_path, surfaces_path, output);
+      return;
+    }
+    keep_freed_memory();
     const mech::StaticProblem problem = mech::read_static_problem(problem_path);
     TetMesh mesh = io::read_tet_mesh(mesh_path);
     const SurfaceMesh surfaces = io::read_surface(surfaces_path);

@@ -1,6 +1,8 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/heart/version.h)
 
 add_library(heart STATIC
+  beat/beat.cpp
+  beat/beat_parameters.cpp
   cli/output_files.cpp
   cli/progress.cpp
   cli/tool.cpp

@@ -45,7 +45,7 @@ std::array<double, 3> rate(const BcsParameters& p, const Fibre& f, double t,
   const double e = f.isometric() ? 0 : (f.load + p.E_s * y[0]) / (f.E_p + p.E_s);
   const double w = (p.E_s * (e - y[0]) - y[1]) / p.mu;
   const double n0 = starling(p, y[0]);
-  const double a = ua + p.alpha * std::abs(w);
+  const double a = ua + p.alpha * (std::sqrt(w * w + 0.05 * 0.05) - 0.05);  // bcs.h
   if (e_out) *e_out = e;
   return {w, -a * y[1] + w * y[2] + n0 * p.sigma0 * up, -a * y[2] + n0 * p.k0 * up};
 }

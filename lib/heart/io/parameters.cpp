@@ -2,7 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <fmt/format.h>
+
 #include <fstream>
+#include <sstream>
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
@@ -94,16 +97,34 @@ Parameters read_parameters(const std::filesystem::path& path, const ParameterSch
 }
 
 void write_parameters(const std::filesystem::path& path, const Parameters& params) {
-  YAML::Emitter out;
-  out << YAML::BeginMap;
+  std::ostringstream out;
+  std::vector<std::string> open;  // the map path written so far
   for (const auto& spec : params.schema().specs()) {
+    std::vector<std::string> parts;
+    for (std::size_t a = 0, b; a <= spec.key.size(); a = b + 1) {
+      b = spec.key.find('.', a);
+      if (b == std::string::npos) b = spec.key.size();
+      parts.push_back(spec.key.substr(a, b - a));
+    }
+    std::size_t common = 0;
+    while (common < open.size() && common + 1 < parts.size() && open[common] == parts[common])
+      ++common;
+    open.resize(common);
+    for (std::size_t k = common; k + 1 < parts.size(); ++k) {
+      out << std::string(2 * k, ' ') << parts[k] << ":\n";
+      open.push_back(parts[k]);
+    }
     const double v = params.si(spec.key) / units::parse_unit(spec.unit).to_si;
-    out << YAML::Key << spec.key << YAML::Value << format_number(v, 12) + " " + spec.unit;
-    if (!spec.description.empty()) out << YAML::Comment(spec.description);
+    std::string comment = spec.description;
+    comment += fmt::format(" [{} .. {}]", format_number(spec.min, 6), format_number(spec.max, 6));
+    if (spec.has_range())
+      comment += fmt::format(", sweep {} .. {}", format_number(spec.range_lo, 6),
+                             format_number(spec.range_hi, 6));
+    out << std::string(2 * (parts.size() - 1), ' ') << parts.back() << ": " << format_number(v, 12)
+        << (spec.unit == "1" ? "" : " " + spec.unit) << "  # " << comment << "\n";
   }
-  out << YAML::EndMap;
   std::ofstream file = open_output(path);
-  file << out.c_str() << '\n';
+  file << out.str();
   close_output(file, path);
 }
 

@@ -12,8 +12,12 @@ namespace heart::io {
 struct ParameterSpec {
   std::string key;
   std::string unit;  // unit of bare numbers and of min, max, default_value
-  double default_value = 0, min = 0, max = 0;
+  double default_value = 0, min = 0, max = 0;  // min, max: what the model accepts
   std::string description;
+  // The range a sensitivity sweep explores (the paper's Table 1 where it gives one); equal
+  // when there is none.
+  double range_lo = 0, range_hi = 0;
+  bool has_range() const { return range_lo < range_hi; }
 };
 
 class ParameterSchema {
@@ -41,7 +45,8 @@ class Parameters {
 Parameters read_parameters(const std::filesystem::path& path, const ParameterSchema& schema);
 Parameters parse_parameters(const std::string& yaml, const std::string& source,
                             const ParameterSchema& schema);
-// Writes every parameter in its schema unit, with the unit spelled out.
+// Writes every parameter in its schema unit, with the unit spelled out, nested by the dots of
+// the keys, each with its description, accepted bounds and sweep range as a comment.
 void write_parameters(const std::filesystem::path& path, const Parameters& params);
 
 }  // namespace heart::io

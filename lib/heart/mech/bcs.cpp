@@ -27,6 +27,8 @@ double starling(const BcsParameters& p, double e_c, double* derivative) {
 
 namespace {
 
+constexpr double kRateEps = 0.05;  // 1/s
+
 // The series balance g(w) = E_s (e - e_c(w)) - tau_c(w) - mu w at the rate w, with g'(w).
 struct Balance {
   const BcsParameters& p;
@@ -45,7 +47,10 @@ struct Balance {
     double dn0 = 0;
     const double n0 = starling(p, e_c, &dn0);
     dn0 *= dt;  // d n0 / dw
-    const double a = u.u_abs + p.alpha * std::abs(w), da = p.alpha * (w > 0 ? 1 : w < 0 ? -1 : 0);
+    // |w| regularised as sqrt(w^2 + eps^2) - eps: the kink at w = 0, which every element
+    // crosses at the peak of its twitch, would stall the global Newton iteration.
+    const double root = std::sqrt(w * w + kRateEps * kRateEps);
+    const double a = u.u_abs + p.alpha * (root - kRateEps), da = p.alpha * w / root;
     const double den = 1 + dt * a;
     const double k = (n.k_c + dt * n0 * p.k0 * u.u_plus) / den;
     const double dk = (dt * p.k0 * u.u_plus * dn0 - k * dt * da) / den;

@@ -14,6 +14,10 @@
 // explicitly from lagged e_1D and tau_c; that is forward Euler in the stiff direction
 // dt E_s / mu and oscillates once it exceeds 1.
 //
+// |de_c/dt| is regularised as sqrt(w^2 + eps^2) - eps with eps = 0.05 /s (against rates of
+// 1-10 /s in a twitch and |u| >= 5 /s beside it): the kink at w = 0, which every element
+// crosses at the peak of its twitch, would otherwise stall the global Newton iteration.
+//
 // Control: u = k_ATP while the element is depolarised (T_d <= t <= T_d + APD), -k_RS otherwise
 // (eq. 3). The step uses u averaged over [t_n, t_n+1], so that the stress depends smoothly on
 // the activation times instead of jumping when T_d crosses a grid point.

@@ -206,10 +206,21 @@ class LowRankSolve {
 
 }  // namespace
 
-Eigen::VectorXd StaticSolver::linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {
+void StaticSolver::count(const NewtonReport& report) {
+  total_iterations_ += report.iterations;
+  total_factorisations_ += report.factorisations;
+  total_lu_factorisations_ += report.lu_factorisations;
+  total_shifted_factorisations_ += report.shifted_factorisations;
+  total_cg_iterations_ += report.cg_iterations;
+  assembly_seconds_ += report.assembly_seconds;
+  solve_seconds_ += report.solve_seconds;
+}
+
+Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
+                                            const std::vector<LowRankTerm>& low_rank,
+                                            NewtonReport& report) {
   const auto start = std::chrono::steady_clock::now();
   const auto& A = problem_.matrix().matrix();
-  const auto& low_rank = problem_.low_rank();
   Eigen::VectorXd dx;
   // The tangent changes little from one Newton iteration (and load step) to the next: CG
   // preconditioned by the last unshifted Cholesky factor usually solves the new system in a
@@ -402,13 +413,7 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
     energy = trial_energy;
     R = std::move(trial_R);
   }
-  total_iterations_ += report.iterations;
-  total_factorisations_ += report.factorisations;
-  total_lu_factorisations_ += report.lu_factorisations;
-  total_shifted_factorisations_ += report.shifted_factorisations;
-  total_cg_iterations_ += report.cg_iterations;
-  assembly_seconds_ += report.assembly_seconds;
-  solve_seconds_ += report.solve_seconds;
+  count(report);
   return report;
 }
 

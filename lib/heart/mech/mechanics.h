@@ -173,6 +173,15 @@ class StaticSolver {
   // the end-of-step state). RuntimeError with the residual history if Newton fails.
   NewtonReport dynamic_step(Points& x, const Inertia& inertia);
 
+  // Solves (K + sum w u u') dx = rhs on the free dofs with the tangent last assembled in the
+  // problem: CG on the last factor while it converges fast, else a fresh factorisation
+  // (Cholesky, shifted Cholesky if indefinite, LU if non-symmetric); the low-rank terms by
+  // Woodbury. For Newton iterations built outside this class (the beat's pressures).
+  Eigen::VectorXd solve_tangent(const Eigen::VectorXd& rhs, const std::vector<LowRankTerm>& terms,
+                                NewtonReport& report);
+  // The counters of solve_tangent calls made from outside, added to the totals.
+  void count(const NewtonReport& report);
+
   int total_iterations() const { return total_iterations_; }
   int total_factorisations() const { return total_factorisations_; }
   int total_lu_factorisations() const { return total_lu_factorisations_; }
@@ -183,7 +192,9 @@ class StaticSolver {
   double factor_nonzeros() { return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0; }
 
  private:
-  Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report);
+  Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {
+    return solve_tangent(rhs, problem_.low_rank(), report);
+  }
   double load_scale();
 
   Mechanics& problem_;

@@ -23,6 +23,21 @@ Eigen::Matrix<double, 3, 4> cell_positions(const Points& x, const Tetrahedron& t
 
 }  // namespace
 
+std::vector<Eigen::Matrix3d> fibre_frames(const TetMesh& mesh, const std::string& source) {
+  const auto& f = require_array(mesh.cell_data, "fibre", 3, mesh.tets.size(), source);
+  std::vector<Eigen::Matrix3d> frames(mesh.tets.size());
+  for (std::size_t c = 0; c < mesh.tets.size(); ++c) {
+    const Eigen::Vector3d a(f.values[3 * c], f.values[3 * c + 1], f.values[3 * c + 2]);
+    if (!(a.norm() > 0)) fail_input("{}: fibre of cell {} is zero", source, c);
+    const Eigen::Vector3d e = a.normalized();
+    const Eigen::Vector3d s = e.unitOrthogonal(), n = e.cross(s);
+    frames[c].row(0) = e;
+    frames[c].row(1) = s;
+    frames[c].row(2) = n;
+  }
+  return frames;
+}
+
 Solid::Solid(const TetMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
              std::vector<Eigen::Matrix3d> frames, const SolidOptions& options)
     : mesh_(mesh), law_(std::move(law)), frames_(std::move(frames)), options_(options) {

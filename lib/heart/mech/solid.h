@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "heart/mech/block_matrix.h"
@@ -42,6 +43,11 @@ struct SolidOptions {
   // nodal-pressure tetrahedron's soft modes (0: pure Bonet-Burton).
   double element_fraction = 0;
 };
+
+// Per cell, a frame with the cell array `fibre` (normalised) as its first row and any
+// orthonormal completion (the transversely isotropic laws and the fibre stress need no more).
+// InputError naming `source` for a missing array or a zero fibre.
+std::vector<Eigen::Matrix3d> fibre_frames(const TetMesh& mesh, const std::string& source);
 
 class Solid {
  public:

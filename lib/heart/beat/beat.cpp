@@ -1,0 +1,472 @@
+#include "heart/beat/beat.h"
+
+#include <spdlog/spdlog.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <memory>
+
+#include "heart/core/error.h"
+#include "heart/core/units.h"
+#include "heart/mech/bcs.h"
+#include "heart/mesh/cavity.h"
+#include "heart/mesh/surface_repair.h"
+#include "heart/mesh/tet_mesh_ops.h"
+
+namespace heart::beat {
+namespace {
+
+using circulation::Phase;
+
+// The BCS law on every cell over the current step: states at the start, controls of the step.
+class BcsField final : public mech::FibreStress {
+ public:
+  BcsField(const mech::BcsParameters& p, std::size_t cells) : p_(p), state_(cells), u_(cells) {}
+  void stress(int cell, double e1d, double& sigma, double& dsigma) const override {
+    const mech::BcsResult r = mech::bcs_step(p_, state_[cell], u_[cell], dt_, e1d);
+    sigma = r.sigma;
+    dsigma = r.dsigma;
+  }
+  void begin_step(double t0, double dt, const std::vector<double>& td,
+                  const std::vector<double>& tr, double period) {
+    dt_ = dt;
+    const double k = std::floor(t0 / period);
+    for (std::size_t c = 0; c < u_.size(); ++c) {
+      // The action potentials of this beat and of the one before (a long one may overlap).
+      const mech::BcsControl a =
+          mech::bcs_control(p_, t0, t0 + dt, td[c] + k * period, tr[c] + k * period);
+      const mech::BcsControl b =
+          mech::bcs_control(p_, t0, t0 + dt, td[c] + (k - 1) * period, tr[c] + (k - 1) * period);
+      const double on = std::min(1.0, (a.u_plus + b.u_plus) / p_.k_atp);
+      u_[c] = {p_.k_atp * on, p_.k_atp * on + p_.k_rs * (1 - on)};
+    }
+  }
+  void end_step(const std::vector<double>& e1d) {
+    for (std::size_t c = 0; c < state_.size(); ++c)
+      state_[c] = mech::bcs_step(p_, state_[c], u_[c], dt_, e1d[c]).state;
+  }
+  void relax(const std::vector<double>& e1d) {
+    for (std::size_t c = 0; c < state_.size(); ++c) state_[c] = {e1d[c], 0, 0};
+  }
+  double mean_tension() const {
+    double s = 0;
+    for (const auto& x : state_) s += x.tau_c;
+    return state_.empty() ? 0 : s / state_.size();
+  }
+
+ private:
+  mech::BcsParameters p_;
+  std::vector<mech::BcsState> state_;
+  std::vector<mech::BcsControl> u_;
+  double dt_ = 1;
+};
+
+// Per node of the tagged triangles: a third of the adjacent areas, and the area-weighted
+// normal oriented out of the mesh.
+struct NodeAreas {
+  std::vector<int> nodes;
+  std::vector<double> area;
+  std::vector<Eigen::Vector3d> normal;
+};
+
+NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& tris) {
+  // Orient each triangle as the mesh boundary does (normals out of the myocardium).
+  std::map<std::array<int, 3>, Triangle> outward;
+  for (const auto& f : boundary_faces(mesh)) {
+    std::array<int, 3> key = {f.tri[0], f.tri[1], f.tri[2]};
+    std::sort(key.begin(), key.end());
+    outward[key] = f.tri;
+  }
+  std::map<int, std::pair<double, Eigen::Vector3d>> acc;
+  for (const auto& t : tris) {
+    std::array<int, 3> key = {t[0], t[1], t[2]};
+    std::sort(key.begin(), key.end());
+    auto it = outward.find(key);
+    const Triangle& o = it == outward.end() ? t : it->second;
+    const Eigen::Vector3d a = 0.5 * (mesh.points.col(o[1]) - mesh.points.col(o[0]))
+                                        .cross(mesh.points.col(o[2]) - mesh.points.col(o[0]));
+    for (int v : o) {
+      auto& e = acc.try_emplace(v, 0.0, Eigen::Vector3d::Zero()).first->second;
+      e.first += a.norm() / 3;
+      e.second += a;
+    }
+  }
+  NodeAreas out;
+  for (const auto& [n, e] : acc) {
+    out.nodes.push_back(n);
+    out.area.push_back(e.first);
+    out.normal.push_back(e.second.normalized());
+  }
+  return out;
+}
+
+std::vector<double> cell_means(const TetMesh& mesh, const std::string& name,
+                               const std::string& source) {
+  const auto& a =
+      require_array(mesh.point_data, name, 1, static_cast<std::size_t>(mesh.points.cols()), source);
+  std::vector<double> out(mesh.tets.size());
+  for (std::size_t c = 0; c < mesh.tets.size(); ++c) {
+    double s = 0;
+    for (int v : mesh.tets[c]) s += a.values[v];
+    out[c] = s / 4 * units::ms;
+  }
+  return out;
+}
+
+double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+// One time step of the coupled problem: Newton on the positions and the cavity pressures,
+//   R(x, P) = f(x) - sum_c P_c G_c(x) = 0,   r_c = V_c(x) - V_c^n + dt q_c(P_c) = 0,
+// eliminating dP_c = w_c (-r_c - G_c' dx), w_c = 1/(dt q_c'), so that
+//   (K + sum_c w_c G_c G_c') dx = -R - sum_c w_c r_c G_c
+// (Woodbury on one factorisation). The volumes are residuals of their own, not penalties in
+// the forces: a full step that misses a volume by O(dx^2) is corrected next iteration instead
+// of being multiplied by the stiff w_c of the isovolumetric phases.
+struct Coupled {
+  mech::Mechanics& mech;
+  mech::StaticSolver& solver;
+  const std::vector<Cavity>& cavities;
+  const circulation::VentricleCirculation* const* circ;
+  const circulation::VentricleState* state;
+  const double* Vn;
+  double t_in_beat, dt;
+  double force_tolerance, volume_tolerance;
+  int max_iterations;
+
+  struct Residual {
+    Eigen::VectorXd R;
+    double r[2] = {0, 0}, dq[2] = {0, 0};
+    std::vector<Eigen::VectorXd> G;
+    double merit = 0;
+  };
+
+  bool evaluate(const Points& x, const double* P, bool tangent, Residual& out) const {
+    const int nv = static_cast<int>(cavities.size());
+    for (int c = 0; c < nv; ++c) mech.cavity_loads()[c].pressure = {P[c], P[c]};
+    Eigen::VectorXd full;
+    if (!std::isfinite(mech.evaluate(x, 1.0, &full, tangent))) return false;
+    out.R = mech.matrix().restrict(full);
+    out.merit = out.R.squaredNorm() / (force_tolerance * force_tolerance);
+    out.G.resize(nv);
+    for (int c = 0; c < nv; ++c) {
+      const auto o = circulation::ventricle_outflow(*circ[c], state[c], P[c], t_in_beat, dt);
+      out.r[c] = cavity_volume(cavities[c], x) - Vn[c] + dt * o.q;
+      out.dq[c] = o.dq;
+      out.merit += std::pow(out.r[c] / volume_tolerance, 2);
+      if (tangent) out.G[c] = mech.matrix().restrict(cavity_volume_gradient(cavities[c], x));
+    }
+    return true;
+  }
+
+  // x and P in: the predictor; out: the converged state. RuntimeError with the histories.
+  mech::NewtonReport solve(Points& x, double* P) const {
+    const int nv = static_cast<int>(cavities.size());
+    mech::NewtonReport rep;
+    std::string history;
+    Residual res, trial;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!evaluate(x, P, true, res)) fail_runtime("the predictor inverts an element");
+    rep.assembly_seconds += seconds_since(t0);
+    for (int it = 0;; ++it) {
+      double rmax = 0;
+      for (int c = 0; c < nv; ++c) rmax = std::max(rmax, std::abs(res.r[c]));
+      rep.residuals.push_back(res.R.norm());
+      history += fmt::format(" {:.2e}/{:.1e}", res.R.norm(), rmax / units::mL);
+      if (res.R.norm() <= force_tolerance && rmax <= volume_tolerance) {
+        rep.converged = true;
+        rep.iterations = it;
+        break;
+      }
+      if (it == max_iterations)
+        fail_runtime(
+            "Newton did not converge in {} iterations; |R| (N) / largest volume "
+            "residual (mL) per iteration:{}",
+            it, history);
+      std::vector<mech::LowRankTerm> terms;
+      Eigen::VectorXd rhs = -res.R;
+      double w[2];
+      for (int c = 0; c < nv; ++c) {
+        w[c] = 1 / (dt * res.dq[c]);
+        rhs -= w[c] * res.r[c] * res.G[c];
+        terms.push_back({res.G[c], w[c]});
+      }
+      const Eigen::VectorXd dx_free = solver.solve_tangent(rhs, terms, rep);
+      const Eigen::VectorXd dx = mech.matrix().extend(dx_free);
+      double dP[2];
+      for (int c = 0; c < nv; ++c) dP[c] = w[c] * (-res.r[c] - res.G[c].dot(dx_free));
+      // Backtracking on the merit |R|^2/tol^2 + sum r^2/tol^2.
+      Points y = x;
+      double Q[2] = {0, 0};
+      bool accepted = false;
+      for (double alpha = 1; alpha > 1e-4; alpha *= 0.5) {
+        for (Eigen::Index n = 0; n < x.cols(); ++n)
+          y.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
+        for (int c = 0; c < nv; ++c) Q[c] = P[c] + alpha * dP[c];
+        const auto ta = std::chrono::steady_clock::now();
+        const bool ok = evaluate(y, Q, false, trial);
+        rep.assembly_seconds += seconds_since(ta);
+        if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
+          accepted = true;
+          break;
+        }
+      }
+      if (!accepted)
+        fail_runtime(
+            "no step along the Newton direction reduces the residual; |R| (N) / "
+            "largest volume residual (mL) per iteration:{}",
+            history);
+      x = y;
+      for (int c = 0; c < nv; ++c) P[c] = Q[c];
+      const auto tb = std::chrono::steady_clock::now();
+      evaluate(x, P, true, res);
+      rep.assembly_seconds += seconds_since(tb);
+    }
+    solver.count(rep);
+    return rep;
+  }
+};
+
+}  // namespace
+
+BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
+                         const BeatParameters& params, const BeatOptions& options,
+                         const std::string& source) {
+  const auto clock = std::chrono::steady_clock::now();
+  if (options.beats < 1) fail_input("--beats must be at least 1");
+  const std::size_t nc = mesh.tets.size();
+  const Eigen::Index nn = mesh.points.cols();
+  const std::string surf_source = source + " surfaces";
+  // Inputs.
+  const std::vector<Eigen::Matrix3d> frames = mech::fibre_frames(mesh, source);
+  const std::vector<double> td = cell_means(mesh, "activation_ms", source);
+  const std::vector<double> tr = cell_means(mesh, "repolarisation_ms", source);
+  for (std::size_t c = 0; c < nc; ++c)
+    if (!(tr[c] >= td[c]))
+      fail_input("{}: cell {} repolarises ({} ms) before it activates ({} ms)", source, c,
+                 tr[c] / units::ms, td[c] / units::ms);
+  std::vector<Cavity> cavities;
+  for (int tag : {1, 2}) {
+    const auto tris = tagged_mesh_triangles(surfaces, tag, nn, surf_source);
+    if (tris.empty()) {
+      if (tag == 1) fail_input("{}: no LV endocardium (tag 1)", surf_source);
+      continue;
+    }
+    cavities.push_back(
+        repair_surface(mesh.points, tris, 0, fmt::format("{} (tag {})", surf_source, tag)).cavity);
+  }
+  const int nv = static_cast<int>(cavities.size());
+  const circulation::VentricleCirculation* circ[2] = {&params.lv, &params.rv};
+  // The solid.
+  const auto& pp = params.passive;
+  mech::Solid solid(
+      mesh, std::make_shared<mech::MooneyRivlin>(pp.c1, pp.c2), frames,
+      {options.plain_p1 ? mech::VolumeTreatment::element : mech::VolumeTreatment::nodal, pp.K,
+       options.plain_p1 ? 0.0 : pp.element_fraction});
+  BcsField bcs(params.active, nc);
+  // Boundary conditions.
+  mech::Constraints cons;
+  cons.fixed.assign(3 * nn, 0);
+  const auto base = tagged_mesh_triangles(surfaces, 4, nn, surf_source);
+  if (params.boundary.k_base > 0) {
+    if (base.empty()) fail_input("{}: no base (tag 4) for the base springs", surf_source);
+    const NodeAreas a = node_areas(mesh, base);
+    cons.springs.nodes = a.nodes;
+    for (double A : a.area) cons.springs.stiffness.push_back(params.boundary.k_base * A);
+  }
+  if (params.boundary.pericardium_stiffness > 0) {
+    const auto epi = tagged_mesh_triangles(surfaces, 3, nn, surf_source);
+    if (epi.empty()) fail_input("{}: no epicardium (tag 3) for the pericardium", surf_source);
+    const NodeAreas a = node_areas(mesh, epi);
+    cons.contact.nodes = a.nodes;
+    cons.contact.normals = a.normal;
+    cons.contact.gap.assign(a.nodes.size(), params.boundary.pericardium_offset);
+    for (double A : a.area)
+      cons.contact.stiffness.push_back(params.boundary.pericardium_stiffness * A);
+  }
+  std::vector<mech::CavityLoad> loads;
+  for (const auto& c : cavities) loads.push_back({c, {}});
+  mech::Mechanics mech(solid, cons, loads, {});
+  mech::StaticSolver solver(mech, options.newton);
+
+  // Preload: the cavities inflated to the atrial pressures at t = 0, muscle relaxed.
+  Points x = mesh.points;
+  double P[2], V[2];
+  circulation::VentricleState state[2];
+  for (int v = 0; v < nv; ++v) {
+    P[v] = circulation::atrial_pressure(circ[v]->atrium, 0.0);
+    mech.cavity_loads()[v].pressure = {0, P[v]};
+    state[v].artery = {params.P_ar0[v], 0, 0};
+    state[v].phase = Phase::iso_contraction;
+  }
+  solver.solve(x, options.preload_steps, nullptr);
+  bcs.relax(solid.fibre_strains(x));
+  for (int v = 0; v < nv; ++v) {
+    V[v] = cavity_volume(cavities[v], x);
+    spdlog::info("{} preloaded to {:.3f} kPa: volume {:.2f} mL (mesh {:.2f} mL); P_ar {:.2f} kPa",
+                 v == 0 ? "LV" : "RV", P[v] / units::kPa, V[v] / units::mL,
+                 cavity_volume(cavities[v], mesh.points) / units::mL, params.P_ar0[v] / units::kPa);
+  }
+  solid.set_fibre_stress(&bcs);
+  // Fixed tolerances for the whole run (results must vary smoothly with the parameters): the
+  // forces of 10 kPa on the cavities times 1e-9, or what round-off leaves; volumes to 1e-10.
+  double force_tol = 0, vol_tol = 0;
+  {
+    mech.evaluate(x, 1.0, nullptr, true);
+    double F = 0;
+    for (int v = 0; v < nv; ++v) {
+      F += 10 * units::kPa * mech.matrix().restrict(cavity_volume_gradient(cavities[v], x)).norm();
+      vol_tol = std::max(vol_tol, 1e-10 * V[v]);
+    }
+    const double roundoff = 100 * std::numeric_limits<double>::epsilon() *
+                            mech.matrix().matrix().diagonal().cwiseAbs().maxCoeff() *
+                            x.cwiseAbs().maxCoeff();
+    force_tol = std::max(1e-9 * F, roundoff);
+  }
+
+  BeatResult result;
+  result.curves.set_columns({"t_s", "V_LV_mL", "V_RV_mL", "P_LV_kPa", "P_RV_kPa", "Par_LV_kPa",
+                             "Par_RV_kPa", "Pat_LV_kPa", "Pat_RV_kPa", "q_LV_mL_s", "q_RV_mL_s",
+                             "phase_LV", "phase_RV"});
+  auto fmt_num = [](double v) { return io::format_number(v, 10); };
+  auto add_row = [&](double t, const circulation::Outflow* o) {
+    std::vector<std::string> row = {fmt_num(t)};
+    auto per = [&](auto value) {
+      for (int v = 0; v < 2; ++v) row.push_back(v < nv ? fmt_num(value(v)) : "");
+    };
+    per([&](int v) { return V[v] / units::mL; });
+    per([&](int v) { return P[v] / units::kPa; });
+    per([&](int v) { return (o ? o[v].P_ar : state[v].artery.P) / units::kPa; });
+    per([&](int v) { return (o ? o[v].P_at : P[v]) / units::kPa; });
+    per([&](int v) { return (o ? o[v].q : 0.0) / (units::mL / units::s); });
+    for (int v = 0; v < 2; ++v)
+      row.push_back(v < nv ? std::string(circulation::phase_name(state[v].phase)) : "");
+    result.curves.add_row(row);
+  };
+  add_row(0, nullptr);
+
+  const double dt = params.dt, period = params.period;
+  const int steps_per_beat = static_cast<int>(std::lround(period / dt));
+  const int steps = steps_per_beat * options.beats;
+  const std::vector<double> mass = mech::lumped_mass(mesh, pp.density);
+  Points v_n = Points::Zero(3, nn);
+  BeatSummary& sum = result.summary;
+  sum.ventricles = nv;
+  // Per beat: EDV (start), ESV, peak pressure, PV area.
+  struct BeatFigures {
+    double EDV[2], ESV[2], peak[2], work[2];
+  };
+  std::vector<BeatFigures> beats;
+  auto start_beat = [&]() {
+    BeatFigures b{};
+    for (int v = 0; v < nv; ++v) b.EDV[v] = b.ESV[v] = V[v], b.peak[v] = P[v], b.work[v] = 0;
+    beats.push_back(b);
+  };
+  start_beat();
+  for (int step = 1; step <= steps; ++step) {
+    const double t0 = (step - 1) * dt, t1 = step * dt;
+    const double t_in_beat = t1 - std::floor((t1 + 1e-9 * dt) / period) * period;
+    mech::Inertia inertia{mass, x, v_n, dt, 0};
+    solid.set_viscosity(pp.viscosity, dt, x);
+    bcs.begin_step(t0, dt, td, tr, period);
+    mech.set_inertia(&inertia);
+    // Predictor: constant velocity (the state itself if that inverts an element).
+    Points x_next = x + dt * v_n;
+    if (!std::isfinite(mech.evaluate(x_next, 1.0, nullptr, false))) x_next = x;
+    double P_next[2] = {P[0], P[1]};
+    const Coupled coupled{mech,
+                          solver,
+                          cavities,
+                          circ,
+                          state,
+                          V,
+                          t_in_beat,
+                          dt,
+                          force_tol,
+                          vol_tol,
+                          options.newton.max_iterations};
+    mech::NewtonReport report;
+    try {
+      report = coupled.solve(x_next, P_next);
+    } catch (const RuntimeError& e) {
+      fail_runtime("the beat stopped at t = {:.4f} s (step {} of {}): {}", t1, step, steps,
+                   e.what());
+    }
+    mech.set_inertia(nullptr);
+    sum.newton_iterations += report.iterations;
+    sum.max_final_residual = std::max(sum.max_final_residual, report.residuals.back());
+    // Accept: circulation, active states, velocities.
+    circulation::Outflow out[2];
+    for (int v = 0; v < nv; ++v) {
+      const double Pn = P[v];
+      const Phase before = state[v].phase;
+      const double V1 = cavity_volume(cavities[v], x_next);
+      P[v] = P_next[v];
+      out[v] = circulation::ventricle_outflow(*circ[v], state[v], P[v], t_in_beat, dt);
+      state[v] = circulation::ventricle_advance(*circ[v], state[v], out[v], dt);
+      if (state[v].phase != before) {
+        // The crossing of the threshold pressure, interpolated in the step.
+        const double threshold = (before == Phase::filling || state[v].phase == Phase::filling)
+                                     ? out[v].P_at
+                                     : out[v].P_ar;
+        const double theta =
+            std::clamp((threshold - Pn) / (P[v] - Pn == 0 ? 1 : P[v] - Pn), 0.0, 1.0);
+        const std::string e = fmt::format("{:.5f} {} {}", t0 + theta * dt, v == 0 ? "LV" : "RV",
+                                          circulation::phase_name(state[v].phase));
+        spdlog::info("t = {:.4f} s: {} enters {} at {:.2f} kPa", t0 + theta * dt,
+                     v == 0 ? "LV" : "RV", circulation::phase_name(state[v].phase),
+                     threshold / units::kPa);
+        sum.events.push_back(e);
+      }
+      BeatFigures& b = beats.back();
+      b.work[v] += 0.5 * (P[v] + Pn) * (V[v] - V1);  // -(integral of P dV) over the loop
+      V[v] = V1;
+      b.ESV[v] = std::min(b.ESV[v], V1);
+      b.peak[v] = std::max(b.peak[v], P[v]);
+    }
+    bcs.end_step(solid.fibre_strains(x_next));
+    v_n = (x_next - x) / dt;
+    x = std::move(x_next);
+    add_row(t1, out);
+    if (options.on_step) options.on_step(step, t1, x);
+    spdlog::debug(
+        "t = {:.4f} s: {} Newton iterations, P_LV {:.3f} kPa, V_LV {:.3f} mL, mean tau_c "
+        "{:.2f} kPa",
+        t1, report.iterations, P[0] / units::kPa, V[0] / units::mL,
+        bcs.mean_tension() / units::kPa);
+    if (step % steps_per_beat == 0 && step < steps) start_beat();
+  }
+  // Summary of the last beat.
+  const BeatFigures& last = beats.back();
+  for (int v = 0; v < nv; ++v) {
+    sum.EDV[v] = last.EDV[v];
+    sum.ESV[v] = last.ESV[v];
+    sum.EF[v] = (last.EDV[v] - last.ESV[v]) / last.EDV[v];
+    sum.peak_P[v] = last.peak[v];
+    sum.stroke_work[v] = last.work[v];
+    sum.power[v] = last.work[v] / period;
+    sum.volume_return[v] = (V[v] - last.EDV[v]) / last.EDV[v];
+  }
+  if (beats.size() > 1) {
+    const BeatFigures& prev = beats[beats.size() - 2];
+    for (int v = 0; v < nv; ++v)
+      sum.beat_change =
+          std::max({sum.beat_change, std::abs(last.EDV[v] - prev.EDV[v]) / prev.EDV[v],
+                    std::abs(last.ESV[v] - prev.ESV[v]) / prev.ESV[v]});
+  }
+  sum.steps = steps;
+  sum.factorisations = solver.total_factorisations();
+  sum.assembly_seconds = solver.assembly_seconds();
+  sum.solve_seconds = solver.solve_seconds();
+  sum.seconds = seconds_since(clock);
+  result.x = x;
+  return result;
+}
+
+}  // namespace heart::beat

@@ -1,0 +1,74 @@
+#pragma once
+// The heart beat: the BCS electromechanical model of the paper (section 2.2) on a tagged
+// tetrahedral mesh, coupled to one circulation per ventricle.
+//
+// Unknowns per time step: the nodal positions at the end of the step (backward Euler with a
+// lumped mass and the matrix viscosity). The cavity pressures are not extra unknowns: over a
+// step, eq. 4 with the Windkessel makes each ventricle's pressure a monotone function of its
+// end-of-step volume, P = pi(V(x)) (heart/circulation/ventricle_flow.h), so the volume is exact
+// at the end of the step and cannot drift. The coupled problem keeps a potential (apart from
+// the active stress) and one Newton iteration solves
+//   (K + sum_c w_c G_c G_c') dx = -R,   w_c = -dpi/dV,
+// by one Cholesky factorisation of K and two extra solves (Woodbury): the same algebra as the
+// paper's Algorithm 1 with B = G K^-1 G' (the full LV-RV 2 x 2 block), but inside Newton, so
+// the pressures converge with the positions. The phases follow from the pressures in the
+// iteration, and valve events fall inside the step; they are logged with the time at which
+// the pressure crossed, interpolated in the step.
+//
+// Surfaces (surfaces.vtp tags): 1 LV endocardium (a cavity), 2 RV endocardium (a cavity; absent
+// for a single ventricle), 3 epicardium (pericardial contact), 4 base (springs to rest).
+// Cell arrays: fibre; point arrays: activation_ms, repolarisation_ms.
+//
+// Start: the mesh is the end-diastolic geometry; the cavities are first inflated statically to
+// the atrial pressures (the end-diastolic preload) with the muscle relaxed, then the beat
+// starts at rest (null velocity) in isovolumetric contraction.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "heart/beat/beat_parameters.h"
+#include "heart/io/csv.h"
+#include "heart/mech/mechanics.h"
+#include "heart/mesh/mesh.h"
+
+namespace heart::beat {
+
+struct BeatOptions {
+  int beats = 1;
+  bool plain_p1 = false;  // the paper's plain tetrahedra with K/2 (J - 1)^2, no locking treatment
+  mech::NewtonOptions newton;
+  int preload_steps = 8;
+  // Called after every converged step with the positions (for a series output).
+  std::function<void(int step, double t, const Points& x)> on_step;
+};
+
+struct BeatSummary {
+  // Per ventricle (0 LV, 1 RV), over the last beat.
+  double EDV[2] = {0, 0}, ESV[2] = {0, 0}, EF[2] = {0, 0};  // m^3, m^3, 1
+  double peak_P[2] = {0, 0};                                // Pa
+  double stroke_work[2] = {0, 0};                           // J (PV loop area)
+  double power[2] = {0, 0};                                 // W
+  // The end-of-beat volume against the end-diastolic one, (V_end - EDV) / EDV.
+  double volume_return[2] = {0, 0};
+  // Beat-to-beat change of EDV and ESV (relative), from the second beat on.
+  double beat_change = 0;
+  int ventricles = 1;
+  int steps = 0, newton_iterations = 0, factorisations = 0;
+  double max_final_residual = 0;  // N
+  double seconds = 0, assembly_seconds = 0, solve_seconds = 0;
+  std::vector<std::string> events;  // valve events, "t_s ventricle phase"
+};
+
+struct BeatResult {
+  io::Table curves;  // the curves.csv columns
+  BeatSummary summary;
+  Points x;  // the final positions
+};
+
+// InputError for missing arrays or tags, RuntimeError (with time, step and residual history)
+// if a time step does not converge or an element inverts.
+BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
+                         const BeatParameters& params, const BeatOptions& options,
+                         const std::string& source);
+
+}  // namespace heart::beat

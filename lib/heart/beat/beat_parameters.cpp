@@ -1,0 +1,125 @@
+#include "heart/beat/beat_parameters.h"
+
+#include <cmath>
+
+#include "heart/core/error.h"
+
+namespace heart::beat {
+
+// Sources of the defaults:
+//  - active, passive, Windkessel (LV): the paper's Table 1 and X0 (sigma0 7 MPa, K 13 MPa,
+//    R_p 100 MPa m^-3 s, mu 0.28 MPa s), within its ranges;
+//  - RV Windkessel: the pulmonary circulation's resistance about 1/7 of the systemic one,
+//    its compliance larger (a similar tau), small impedance and inertance;
+//  - atrial and arterial pressures: Schaeffler and Schmidt 1999 ranges (LA 6-8 mmHg with a
+//    kick to about 12 mmHg, RA 2-5 mmHg, aortic diastolic 80 mmHg, pulmonary 10 mmHg);
+//  - valve conductances: near-ideal valves (1 L/s per kPa), K_iso four orders smaller so that
+//    the isovolumetric phases change the volume by well under 1 mL (Chapelle et al. 2012
+//    relax the isovolumetric constraint in the same way);
+//  - tissue density 1060 kg/m^3, matrix viscosity 0.1 kPa s (Sainte-Marie et al. 2006 use
+//    a viscous term of this order on the strain rate).
+const io::ParameterSchema& beat_schema() {
+  // key, unit, default, min, max, description, Table 1 range
+  static const io::ParameterSchema schema({
+      {"beat.period", "s", 0.93, 0.2, 5, "heart period"},
+      {"beat.frames", "1", 30, 0, 1000,
+       "image frames per beat; dt = period / (4 frames), or period / 120 when 0"},
+      {"beat.steps_per_frame", "1", 4, 1, 100, "time steps per image frame"},
+      {"active.stress_scale", "1", 0.01, 1e-4, 1,
+       "multiplies sigma0, k0 and mu (see the schema's header)"},
+      {"active.sigma0", "MPa", 7, 0, 100, "maximal active stress", 4, 10},
+      {"active.k0", "MPa", 6, 0, 100, "maximal active stiffness", 3, 9},
+      {"active.k_ATP", "1/s", 10, 0.1, 1000, "myosin ATPase rate (contraction)", 5, 20},
+      {"active.k_RS", "1/s", 20, 0.1, 1000, "calcium re-uptake rate (relaxation)", 5, 60},
+      {"active.E_s", "MPa", 10, 0.01, 1000, "series elastic modulus", 3, 15},
+      {"active.alpha", "1", 0.5, 0, 10, "cross-bridge release by the contraction rate", 0, 0.8},
+      {"active.mu", "MPa.s", 0.28, 0, 100, "viscosity of the contractile element", 0.07, 0.6},
+      {"active.l_ref", "um", 2.0, 1.0, 3.0, "sarcomere length at end-diastole (Starling)"},
+      {"active.l_min", "um", 1.6, 0.5, 3.0, "sarcomere length with no overlap (n0 = 0)"},
+      {"active.l_max", "um", 2.2, 0.5, 4.0, "sarcomere length of full overlap (n0 = 1)"},
+      {"passive.c1", "kPa", 10, 0.01, 1000, "Mooney-Rivlin c1", 7, 20},
+      {"passive.c2", "kPa", 10, 0, 1000, "Mooney-Rivlin c2", 7, 20},
+      {"passive.K", "MPa", 13, 0.001, 1000, "bulk modulus", 6, 25},
+      {"passive.element_fraction", "1", 0.0005, 0, 1,
+       "share of K kept per element by the nodal-pressure solid (its soft modes)"},
+      {"passive.viscosity", "kPa.s", 0.1, 0, 100, "matrix viscosity (Kelvin-Voigt on E)"},
+      {"passive.density", "kg/m^3", 1060, 100, 10000, "tissue density"},
+      {"boundary.k_b", "kPa/mm", 5, 0, 1e6, "base springs to rest, per unit area"},
+      {"boundary.pericardium_offset", "mm", 2, 0.01, 50,
+       "gap between the epicardium and the pericardium at end-diastole"},
+      {"boundary.pericardium_stiffness", "kPa/mm", 20, 0, 1e6,
+       "pericardial contact penalty per unit area (0: no pericardium)"},
+      {"valves.K_at", "mL/s/kPa", 1000, 1, 1e6, "atrio-ventricular valve conductance"},
+      {"valves.K_ar", "mL/s/kPa", 1000, 1, 1e6, "arterial valve conductance"},
+      {"valves.K_iso_C", "mL/s/kPa", 0.1, 1e-4, 100, "isovolumetric contraction leak"},
+      {"valves.K_iso_R", "mL/s/kPa", 0.1, 1e-4, 100, "isovolumetric relaxation leak"},
+      {"atrium.t_up", "1", 0.78, 0, 1, "atrial kick rise, fraction of the period"},
+      {"atrium.t_down", "1", 0.90, 0, 1, "atrial kick fall, fraction of the period"},
+      {"atrium.width", "1", 0.015, 1e-4, 0.2, "atrial sigmoid width, fraction of the period"},
+      {"lv.R_p", "MPa.m^-3.s", 100, 1, 1e4, "LV Windkessel peripheral resistance", 30, 300},
+      {"lv.tau", "s", 1.0, 0.01, 100, "LV Windkessel characteristic time R_p C", 0.4, 2},
+      {"lv.Z_c", "MPa.m^-3.s", 5, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
+      {"lv.L", "kPa.s^2.m^-3", 10, 0, 1e6, "LV Windkessel inertance", 1, 100},
+      {"lv.P_ve", "kPa", 3, 0, 20, "LV Windkessel asymptotic (venous) pressure"},
+      {"lv.P_ar0", "kPa", 10.5, 0, 30, "initial aortic pressure"},
+      {"lv.P_at0", "kPa", 1.0, 0, 10, "left atrial pressure (and end-diastolic preload)"},
+      {"lv.P_at_max", "kPa", 1.6, 0, 10, "left atrial pressure at the kick's top"},
+      {"rv.R_p", "MPa.m^-3.s", 15, 0.1, 1e4, "RV Windkessel peripheral resistance"},
+      {"rv.tau", "s", 1.0, 0.01, 100, "RV Windkessel characteristic time R_p C"},
+      {"rv.Z_c", "MPa.m^-3.s", 1, 0, 1e3, "RV Windkessel characteristic impedance"},
+      {"rv.L", "kPa.s^2.m^-3", 1, 0, 1e6, "RV Windkessel inertance"},
+      {"rv.P_ve", "kPa", 0.5, 0, 20, "RV Windkessel asymptotic (venous) pressure"},
+      {"rv.P_ar0", "kPa", 1.4, 0, 30, "initial pulmonary arterial pressure"},
+      {"rv.P_at0", "kPa", 0.4, 0, 10, "right atrial pressure (and end-diastolic preload)"},
+      {"rv.P_at_max", "kPa", 0.8, 0, 10, "right atrial pressure at the kick's top"},
+  });
+  return schema;
+}
+
+BeatParameters beat_parameters(const io::Parameters& p) {
+  BeatParameters b;
+  b.period = p.si("beat.period");
+  const double frames = std::round(p.si("beat.frames"));
+  const double per = std::round(p.si("beat.steps_per_frame"));
+  b.dt = frames > 0 ? b.period / (frames * per) : b.period / 120;
+  const double scale = p.si("active.stress_scale");
+  auto& a = b.active;
+  a.sigma0 = scale * p.si("active.sigma0");
+  a.k0 = scale * p.si("active.k0");
+  a.mu = scale * p.si("active.mu");
+  a.E_s = p.si("active.E_s");
+  a.alpha = p.si("active.alpha");
+  a.k_atp = p.si("active.k_ATP");
+  a.k_rs = p.si("active.k_RS");
+  // The Starling lengths in um, as BcsParameters keeps them.
+  a.l_ref = p.si("active.l_ref") * 1e6;
+  a.l_min = p.si("active.l_min") * 1e6;
+  a.l_max = p.si("active.l_max") * 1e6;
+  if (!(a.l_min < a.l_max))
+    fail_input("active.l_min ({} um) must be below active.l_max ({} um)", a.l_min, a.l_max);
+  b.passive = {p.si("passive.c1"),        p.si("passive.c2"),
+               p.si("passive.K"),         p.si("passive.element_fraction"),
+               p.si("passive.viscosity"), p.si("passive.density")};
+  b.boundary = {p.si("boundary.k_b"), p.si("boundary.pericardium_offset"),
+                p.si("boundary.pericardium_stiffness")};
+  const double up = p.si("atrium.t_up"), down = p.si("atrium.t_down"), w = p.si("atrium.width");
+  if (!(up < down) || down + 4 * w > 1)
+    fail_input(
+        "atrium: t_up ({}) < t_down ({}) and t_down + 4 width ({}) <= 1 are needed (the "
+        "kick must end before the next contraction)",
+        up, down, w);
+  for (auto [side, c] : {std::pair{"lv", &b.lv}, std::pair{"rv", &b.rv}}) {
+    const std::string s = side;
+    c->valves = {p.si("valves.K_at"), p.si("valves.K_ar"), p.si("valves.K_iso_C"),
+                 p.si("valves.K_iso_R")};
+    c->windkessel = {p.si(s + ".R_p"), p.si(s + ".tau"), p.si(s + ".Z_c"), p.si(s + ".L"),
+                     p.si(s + ".P_ve")};
+    c->atrium = {p.si(s + ".P_at0"), p.si(s + ".P_at_max"), up * b.period, down * b.period,
+                 w * b.period};
+  }
+  b.P_ar0[0] = p.si("lv.P_ar0");
+  b.P_ar0[1] = p.si("rv.P_ar0");
+  return b;
+}
+
+}  // namespace heart::beat
