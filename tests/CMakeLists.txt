@@ -23,6 +23,7 @@ heart_test(test_mesh mesh/test_cavity.cpp mesh/test_surface_repair.cpp mesh/test
 heart_test(test_observe observe/test_curve.cpp observe/test_observations.cpp)
 heart_test(test_linalg linalg/test_sparse_cholesky.cpp)
 heart_test(test_phantom phantom/test_phantom.cpp)
+heart_test(test_beat beat/test_beat.cpp)
 heart_test(test_circulation circulation/test_circulation.cpp)
 heart_test(test_ep ep/test_eikonal.cpp)
 heart_test(test_fibres fibres/test_fibres.cpp)

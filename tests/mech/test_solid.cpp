@@ -66,7 +66,9 @@ void check(Mechanics& problem, const Points& x, double lambda) {
     const Eigen::VectorXd col = K.restrict((Rp - Rm) / (2 * h));
     tangent_err = std::max(tangent_err, (col - A.col(f)).cwiseAbs().maxCoeff());
   }
-  if (problem.conservative()) EXPECT_LT(force_err, 1e-5 * force_scale);
+  if (problem.conservative()) {
+    EXPECT_LT(force_err, 1e-5 * force_scale);
+  }
   if (problem.symmetric()) {
     EXPECT_LT((A - A.transpose()).norm(), 1e-10 * tangent_scale);
   }

@@ -1,0 +1,113 @@
+// The beat on the Land et al. 2015 ellipsoid (one ventricle, 1,140 tetrahedra): the four phases
+// in order with the volume held in the isovolumetric ones, first-order convergence of the
+// volume curve in the time step, and observations that vary smoothly with a parameter.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <string>
+
+#include "heart/beat/beat.h"
+#include "heart/core/units.h"
+#include "heart/phantom/benchmarks.h"
+
+using namespace heart;
+
+namespace {
+
+// A small cavity (2.5 mL): arterial resistance and valves scaled to it.
+const char* kEllipsoid = R"(
+active: {stress_scale: 0.05, l_ref: 2.2 um, l_min: 1.5 um, l_max: 2.3 um}
+lv: {P_ar0: 6 kPa, P_ve: 1 kPa, R_p: 3000 MPa.m^-3.s, Z_c: 100 MPa.m^-3.s}
+valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_ar: 20 mL/s/kPa}
+)";
+
+struct Ellipsoid {
+  phantom::TaggedMesh land = phantom::land_ellipsoid(1);
+  Ellipsoid() {
+    // Activation from the endocardium outwards at about 0.5 m/s; a 300 ms action potential.
+    const auto n = static_cast<std::size_t>(land.mesh.points.cols());
+    DataArray act{1, false, std::vector<double>(n)}, rep{1, false, std::vector<double>(n)};
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d x = land.mesh.points.col(static_cast<Eigen::Index>(i));
+      const double r = std::sqrt((x.x() * x.x() + x.y() * x.y()) / 49e-6 + x.z() * x.z() / 289e-6);
+      act.values[i] = std::max(0.0, (r - 1) * 7e-3 / 0.5 * 1e3);  // ms
+      rep.values[i] = act.values[i] + 300;
+    }
+    land.mesh.point_data["activation_ms"] = act;
+    land.mesh.point_data["repolarisation_ms"] = rep;
+  }
+  beat::BeatResult run(int frames, std::vector<std::pair<std::string, double>> si = {},
+                       int beats = 1) const {
+    io::Parameters p = io::parse_parameters(kEllipsoid, "test.yaml", beat::beat_schema());
+    p.set_si("beat.frames", frames);
+    for (const auto& [key, value] : si) p.set_si(key, value);
+    beat::BeatOptions o;
+    o.beats = beats;
+    return beat::simulate_beat(land.mesh, land.surfaces, beat::beat_parameters(p), o, "ellipsoid");
+  }
+};
+
+const Ellipsoid& ellipsoid() {
+  static const Ellipsoid e;
+  return e;
+}
+
+}  // namespace
+
+TEST(Beat, EllipsoidBeatsThroughTheFourPhasesInOrder) {
+  const beat::BeatResult r = ellipsoid().run(15);
+  const auto phase = r.curves.text("phase_LV");
+  const auto V = r.curves.numbers("V_LV_mL"), P = r.curves.numbers("P_LV_kPa");
+  // The phase sequence, collapsed.
+  std::vector<std::string> seq;
+  for (const auto& p : phase)
+    if (seq.empty() || seq.back() != p) seq.push_back(p);
+  const std::vector<std::string> expected = {"iso_contraction", "ejection", "iso_relaxation",
+                                             "filling", "iso_contraction"};
+  EXPECT_EQ(seq, expected);
+  // Isovolumetric phases hold the volume within what K_iso lets through (0.001 mL/s/kPa at
+  // under 10 kPa for under 0.1 s: 1e-3 mL).
+  for (std::size_t i = 1; i < phase.size(); ++i)
+    if (phase[i] == phase[i - 1] && phase[i].rfind("iso", 0) == 0) {
+      EXPECT_LT(std::abs(V[i] - V[i - 1]), 1e-4) << "step " << i;
+    }
+  const auto& s = r.summary;
+  EXPECT_GT(s.EF[0], 0.2);
+  EXPECT_GT(s.peak_P[0], 6 * units::kPa);
+  EXPECT_GT(s.stroke_work[0], 0);
+  EXPECT_LT(std::abs(s.volume_return[0]), 0.03);  // back to EDV within 3%
+  EXPECT_LE(s.max_final_residual, 1e-8);
+  EXPECT_EQ(s.events.size(), 4u);
+}
+
+TEST(Beat, VolumeCurveConvergesAtFirstOrderInTheTimeStep) {
+  // dt = T/40, T/80, T/160: differences of the LV volume at the common times.
+  std::vector<std::vector<double>> V;
+  for (int frames : {10, 20, 40}) V.push_back(ellipsoid().run(frames).curves.numbers("V_LV_mL"));
+  double d1 = 0, d2 = 0;
+  for (std::size_t i = 0; i < V[0].size(); ++i) {
+    d1 = std::max(d1, std::abs(V[0][i] - V[1][2 * i]));
+    d2 = std::max(d2, std::abs(V[1][2 * i] - V[2][4 * i]));
+  }
+  EXPECT_LT(d2, 0.05 * (*std::max_element(V[2].begin(), V[2].end())));
+  EXPECT_GT(d1 / d2, 1.5);
+  EXPECT_LT(d1 / d2, 3.0);
+}
+
+TEST(Beat, ObservationsAreSmoothInTheActiveStress) {
+  // Central differences of ESV and peak pressure in sigma0 at two step sizes agree: no noise
+  // from the solver or from valve events snapped to the time grid.
+  auto obs = [](double sigma0) {
+    const auto r = ellipsoid().run(10, {{"active.sigma0", sigma0}});
+    return std::array<double, 2>{r.summary.ESV[0], r.summary.peak_P[0]};
+  };
+  const double s0 = 7e6, h = 0.02 * s0;
+  const auto m2 = obs(s0 - 2 * h), m1 = obs(s0 - h), p1 = obs(s0 + h), p2 = obs(s0 + 2 * h);
+  for (int k = 0; k < 2; ++k) {
+    const double d1 = (p1[k] - m1[k]) / (2 * h), d2 = (p2[k] - m2[k]) / (4 * h);
+    EXPECT_NE(d1, 0.0);
+    EXPECT_NEAR(d1, d2, 0.02 * std::abs(d2)) << (k == 0 ? "ESV" : "peak pressure");
+  }
+}
