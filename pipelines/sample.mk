@@ -1,11 +1,13 @@
 # The bundled synthetic patients, made by heart-phantom:
-#   patients/phantom  the biventricular labelled image, meshed by heart-mesh, with fibres and
-#                     activation times;
+#   patients/phantom  the biventricular labelled image, meshed by heart-mesh (PHANTOM_CELLS
+#                     tetrahedra, 20,000 by default so that its beat takes a few minutes on a
+#                     laptop), with fibres, activation times and one beat of heart-simulate;
 #   patients/sample   a beating two-chamber heart with an analytic volume curve: the volume
 #                     stage runs on it by all three routes and is compared with the truth.
 SAMPLE ?= patients/sample
 PHANTOM ?= patients/phantom
-.PHONY: sample sample-inputs sample-mesh
+PHANTOM_CELLS ?= 20000
+.PHONY: sample sample-inputs sample-mesh sample-beat
 
 sample-inputs: $(SAMPLE)/truth.csv
 
@@ -13,7 +15,7 @@ $(PHANTOM)/labels.mha:
 	$(BIN)/heart-phantom -o $@ --volumes $(PHANTOM)/exact_volumes.csv
 
 sample-mesh: $(PHANTOM)/labels.mha
-	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(PHANTOM) mesh activation
+	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(PHANTOM) MESH_CELLS=$(PHANTOM_CELLS) mesh activation
 	@echo "Mesh of $(PHANTOM) ($(PHANTOM)/mesh/quality.csv); exact cavities: $$(tail -1 $(PHANTOM)/exact_volumes.csv) mL (LV,RV,myocardium)"
 	@awk -F, 'NR>1{printf "  %-26s %s\n",$$1,$$2}' $(PHANTOM)/mesh/quality.csv
 	@echo "Activation of $(PHANTOM) from both endocardia at t = 0 ($(PHANTOM)/ep/activation.csv):"
@@ -22,8 +24,13 @@ sample-mesh: $(PHANTOM)/labels.mha
 $(SAMPLE)/truth.csv:
 	$(BIN)/heart-phantom --beating $(SAMPLE) --period 0.93 --frames 30
 
+sample-beat: sample-mesh
+	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(PHANTOM) MESH_CELLS=$(PHANTOM_CELLS) beat
+	@echo "One beat of $(PHANTOM) ($(PHANTOM)/sim/curves.csv, $(PHANTOM)/sim/beat.csv):"
+	@awk -F, 'NR>1{printf "  %-26s %s\n",$$1,$$2}' $(PHANTOM)/sim/beat.csv
+
 # A second make reads the generated inputs' file lists.
-sample: sample-inputs sample-mesh
+sample: sample-inputs sample-beat
 	$(MAKE) -f $(firstword $(MAKEFILE_LIST)) P=$(SAMPLE) sample-report
 
 .PHONY: sample-report

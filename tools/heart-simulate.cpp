@@ -77,11 +77,12 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
         100 * s.volume_return[v]);
   if (a.beats > 1) spdlog::info("beat-to-beat change of EDV and ESV: {:.3g}%", 100 * s.beat_change);
   spdlog::info(
-      "{} tetrahedra, {} steps: {} Newton iterations ({:.2f} per step), {} "
-      "factorisations, largest final residual {:.2e} N; {:.1f} s (assembly {:.1f} s, "
-      "linear solves {:.1f} s)",
+      "{} tetrahedra, {} steps: {} Newton iterations ({:.2f} per step), {} factorisations ({} "
+      "shifted), {} CG iterations on reused factors, largest final residual {:.2e} N; {:.1f} s "
+      "(assembly {:.1f} s, linear solves {:.1f} s)",
       mesh.tets.size(), s.steps, s.newton_iterations, double(s.newton_iterations) / s.steps,
-      s.factorisations, s.max_final_residual, s.seconds, s.assembly_seconds, s.solve_seconds);
+      s.factorisations, s.shifted_factorisations, s.cg_iterations, s.max_final_residual, s.seconds,
+      s.assembly_seconds, s.solve_seconds);
   io::write_csv(out.add(output), r.curves);
   if (!a.series.empty())
     io::write_pvd(out.add(a.series), frames, std::filesystem::path(a.series).parent_path());
@@ -101,6 +102,8 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
                              {"steps", double(s.steps)},
                              {"newton_iterations", double(s.newton_iterations)},
                              {"factorisations", double(s.factorisations)},
+                             {"shifted_factorisations", double(s.shifted_factorisations)},
+                             {"cg_iterations", double(s.cg_iterations)},
                              {"max_final_residual_N", s.max_final_residual},
                              {"assembly_s", s.assembly_seconds},
                              {"linear_solve_s", s.solve_seconds},

@@ -1,4 +1,5 @@
-// heart-simulate --static end to end: the beam's load path, and refusals.
+// heart-simulate end to end: the static beam's load path, a beat on the coarse ellipsoid,
+// and refusals.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
@@ -54,4 +55,63 @@ TEST(HeartSimulate, StaticBeamWritesTheLoadPathAndRefusesBadInput) {
                                                    d.string(), mesh));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("tag 9"), std::string::npos) << r.err;
+}
+
+TEST(HeartSimulate, BeatWritesCurvesAndRefusesBadInput) {
+  const fs::path d = test::temp_dir();
+  const std::string ds = d.string();
+  auto r = test::run_tool("heart-phantom", fmt::format("-q --land-ellipsoid --resolution 1 -o "
+                                                       "{0}/e.vtu --surfaces {0}/s.vtp",
+                                                       ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(d / "on.csv") << "region,t_ms\nlv,0\n";
+  r = test::run_tool("heart-activate", fmt::format("-q {0}/e.vtu --onsets {0}/on.csv --surfaces "
+                                                   "{0}/s.vtp --period 0.93 -o {0}/a.vtu",
+                                                   ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  // The defaults round-trip through --print-defaults.
+  r = test::run_tool("heart-simulate", fmt::format("--print-defaults {0}/defaults.yaml", ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = test::run_tool("heart-simulate",
+                     fmt::format("-q --mesh {0}/a.vtu --surfaces {0}/s.vtp --params "
+                                 "{0}/defaults.yaml --beats 0 -o {0}/zero.csv",
+                                 ds));
+  EXPECT_EQ(r.exit_code, 2);  // parsed every key; refused --beats 0
+  EXPECT_NE(r.err.find("--beats"), std::string::npos) << r.err;
+  std::ofstream(d / "small.yaml") << R"(beat: {frames: 10}
+active: {stress_scale: 0.05}
+lv: {P_ar0: 6 kPa, P_ve: 1 kPa, R_p: 3000 MPa.m^-3.s, Z_c: 100 MPa.m^-3.s}
+valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_ar: 20 mL/s/kPa}
+)";
+  const std::string mesh = fmt::format("--mesh {0}/a.vtu --surfaces {0}/s.vtp", ds);
+  r = test::run_tool("heart-simulate", fmt::format("-q {1} --params {0}/small.yaml -o "
+                                                   "{0}/curves.csv --summary {0}/sum.csv "
+                                                   "--series {0}/series.pvd --every 10",
+                                                   ds, mesh));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::Table t = io::read_csv(d / "curves.csv");
+  EXPECT_EQ(t.numbers("t_s").size(), 41u);  // t = 0 and 40 steps
+  for (const char* c : {"V_LV_mL", "P_LV_kPa", "Par_LV_kPa", "Pat_LV_kPa", "q_LV_mL_s"})
+    EXPECT_EQ(t.numbers(c).size(), 41u) << c;
+  EXPECT_EQ(t.text("phase_LV").front(), "iso_contraction");
+  EXPECT_TRUE(fs::exists(d / "series.pvd"));
+  EXPECT_TRUE(fs::exists(d / "series_00040.vtu"));
+  const io::Table sum = io::read_csv(d / "sum.csv");
+  EXPECT_FALSE(sum.text("quantity").empty());
+  // Refusals: exit 2 and nothing written.
+  auto refuse = [&](const std::string& args, const std::string& expected) {
+    const auto res = test::run_tool("heart-simulate", args + fmt::format(" -o {0}/bad.csv", ds));
+    EXPECT_EQ(res.exit_code, 2) << args << "\n" << res.err;
+    EXPECT_NE(res.err.find(expected), std::string::npos) << res.err;
+    EXPECT_FALSE(fs::exists(d / "bad.csv"));
+  };
+  refuse(fmt::format("--mesh {0}/e.vtu --surfaces {0}/s.vtp", ds), "activation_ms");
+  std::ofstream(d / "range.yaml") << "active:\n  sigma0: 500 MPa\n";
+  refuse(fmt::format("{1} --params {0}/range.yaml", ds, mesh), "active.sigma0");
+  std::ofstream(d / "unit.yaml") << "lv:\n  R_p: 3 kPa\n";
+  refuse(fmt::format("{1} --params {0}/unit.yaml", ds, mesh), "lv.R_p");
+  std::ofstream(d / "kick.yaml") << "atrium: {t_up: 0.95, t_down: 0.99}\n";
+  refuse(fmt::format("{1} --params {0}/kick.yaml", ds, mesh), "atrium");
+  refuse(fmt::format("{1} --params {0}/nothere.yaml", ds, mesh), "nothere.yaml");
+  refuse(fmt::format("--mesh {0}/a.vtu", ds), "--surfaces");
 }

@@ -205,12 +205,14 @@ struct Coupled {
       Points y = x;
       double Q[2] = {0, 0};
       bool accepted = false;
-      for (double alpha = 1; alpha > 1e-4; alpha *= 0.5) {
+      double alpha = 1;
+      for (; alpha > 1e-4; alpha *= 0.5) {
         for (Eigen::Index n = 0; n < x.cols(); ++n)
           y.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
         for (int c = 0; c < nv; ++c) Q[c] = P[c] + alpha * dP[c];
         const auto ta = std::chrono::steady_clock::now();
-        const bool ok = evaluate(y, Q, false, trial);
+        // The full step usually succeeds: assemble its tangent right away.
+        const bool ok = evaluate(y, Q, alpha == 1, trial);
         rep.assembly_seconds += seconds_since(ta);
         if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
           accepted = true;
@@ -224,9 +226,13 @@ struct Coupled {
             history);
       x = y;
       for (int c = 0; c < nv; ++c) P[c] = Q[c];
-      const auto tb = std::chrono::steady_clock::now();
-      evaluate(x, P, true, res);
-      rep.assembly_seconds += seconds_since(tb);
+      if (alpha == 1) {
+        std::swap(res, trial);
+      } else {
+        const auto tb = std::chrono::steady_clock::now();
+        evaluate(x, P, true, res);
+        rep.assembly_seconds += seconds_since(tb);
+      }
     }
     solver.count(rep);
     return rep;
@@ -462,6 +468,8 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   }
   sum.steps = steps;
   sum.factorisations = solver.total_factorisations();
+  sum.shifted_factorisations = solver.total_shifted_factorisations();
+  sum.cg_iterations = solver.total_cg_iterations();
   sum.assembly_seconds = solver.assembly_seconds();
   sum.solve_seconds = solver.solve_seconds();
   sum.seconds = seconds_since(clock);

@@ -36,7 +36,9 @@ namespace heart::beat {
 struct BeatOptions {
   int beats = 1;
   bool plain_p1 = false;  // the paper's plain tetrahedra with K/2 (J - 1)^2, no locking treatment
-  mech::NewtonOptions newton;
+  // Inexact directions from the reused factors (CG to 1e-6): the tangent changes much from
+  // step to step with the active stiffness, and solving exactly gains nothing.
+  mech::NewtonOptions newton{.cg_tolerance = 1e-6};
   int preload_steps = 8;
   // Called after every converged step with the positions (for a series output).
   std::function<void(int step, double t, const Points& x)> on_step;
@@ -54,7 +56,9 @@ struct BeatSummary {
   double beat_change = 0;
   int ventricles = 1;
   int steps = 0, newton_iterations = 0, factorisations = 0;
-  double max_final_residual = 0;  // N
+  int shifted_factorisations = 0;  // of those, of K + tau I (an indefinite tangent)
+  int cg_iterations = 0;           // on reused factors
+  double max_final_residual = 0;   // N
   double seconds = 0, assembly_seconds = 0, solve_seconds = 0;
   std::vector<std::string> events;  // valve events, "t_s ventricle phase"
 };

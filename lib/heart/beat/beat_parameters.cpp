@@ -7,17 +7,20 @@
 namespace heart::beat {
 
 // Sources of the defaults:
-//  - active, passive, Windkessel (LV): the paper's Table 1 and X0 (sigma0 7 MPa, K 13 MPa,
-//    R_p 100 MPa m^-3 s, mu 0.28 MPa s), within its ranges;
-//  - RV Windkessel: the pulmonary circulation's resistance about 1/7 of the systemic one,
-//    its compliance larger (a similar tau), small impedance and inertance;
+//  - active and passive: the paper's X0 and Table 1 (sigma0 7 MPa, k0 6, E_s 10, mu 0.28 MPa s,
+//    K 13 MPa; c1 = c2 = 7 kPa, Table 1's lower end), with the stress scale, the Starling
+//    lengths, c1, c2 and the LV R_p and Z_c chosen together once so that the bundled phantom's
+//    default beat is physiological (DESIGN.md's criteria), all within Table 1's ranges;
+//  - RV Windkessel: the pulmonary resistance about 1/7 of the systemic one, a similar tau
+//    (so a larger compliance), small impedance and inertance;
 //  - atrial and arterial pressures: Schaeffler and Schmidt 1999 ranges (LA 6-8 mmHg with a
 //    kick to about 12 mmHg, RA 2-5 mmHg, aortic diastolic 80 mmHg, pulmonary 10 mmHg);
 //  - valve conductances: near-ideal valves (1 L/s per kPa), K_iso four orders smaller so that
 //    the isovolumetric phases change the volume by well under 1 mL (Chapelle et al. 2012
 //    relax the isovolumetric constraint in the same way);
-//  - tissue density 1060 kg/m^3, matrix viscosity 0.1 kPa s (Sainte-Marie et al. 2006 use
-//    a viscous term of this order on the strain rate).
+//  - tissue density 1060 kg/m^3; matrix viscosity 0.1 kPa s (Kelvin-Voigt on the Green-Lagrange
+//    strain, the form of Sainte-Marie et al. 2006's viscous term, at a small value that damps
+//    without slowing the beat).
 const io::ParameterSchema& beat_schema() {
   // key, unit, default, min, max, description, Table 1 range
   static const io::ParameterSchema schema({
@@ -25,7 +28,7 @@ const io::ParameterSchema& beat_schema() {
       {"beat.frames", "1", 30, 0, 1000,
        "image frames per beat; dt = period / (4 frames), or period / 120 when 0"},
       {"beat.steps_per_frame", "1", 4, 1, 100, "time steps per image frame"},
-      {"active.stress_scale", "1", 0.01, 1e-4, 1,
+      {"active.stress_scale", "1", 0.06, 1e-4, 1,
        "multiplies sigma0, k0 and mu (see the schema's header)"},
       {"active.sigma0", "MPa", 7, 0, 100, "maximal active stress", 4, 10},
       {"active.k0", "MPa", 6, 0, 100, "maximal active stiffness", 3, 9},
@@ -34,11 +37,11 @@ const io::ParameterSchema& beat_schema() {
       {"active.E_s", "MPa", 10, 0.01, 1000, "series elastic modulus", 3, 15},
       {"active.alpha", "1", 0.5, 0, 10, "cross-bridge release by the contraction rate", 0, 0.8},
       {"active.mu", "MPa.s", 0.28, 0, 100, "viscosity of the contractile element", 0.07, 0.6},
-      {"active.l_ref", "um", 2.0, 1.0, 3.0, "sarcomere length at end-diastole (Starling)"},
-      {"active.l_min", "um", 1.6, 0.5, 3.0, "sarcomere length with no overlap (n0 = 0)"},
-      {"active.l_max", "um", 2.2, 0.5, 4.0, "sarcomere length of full overlap (n0 = 1)"},
-      {"passive.c1", "kPa", 10, 0.01, 1000, "Mooney-Rivlin c1", 7, 20},
-      {"passive.c2", "kPa", 10, 0, 1000, "Mooney-Rivlin c2", 7, 20},
+      {"active.l_ref", "um", 2.2, 1.0, 3.0, "sarcomere length at end-diastole (Starling)"},
+      {"active.l_min", "um", 1.4, 0.5, 3.0, "sarcomere length with no overlap (n0 = 0)"},
+      {"active.l_max", "um", 2.3, 0.5, 4.0, "sarcomere length of full overlap (n0 = 1)"},
+      {"passive.c1", "kPa", 7, 0.01, 1000, "Mooney-Rivlin c1", 7, 20},
+      {"passive.c2", "kPa", 7, 0, 1000, "Mooney-Rivlin c2", 7, 20},
       {"passive.K", "MPa", 13, 0.001, 1000, "bulk modulus", 6, 25},
       {"passive.element_fraction", "1", 0.0005, 0, 1,
        "share of K kept per element by the nodal-pressure solid (its soft modes)"},
@@ -56,15 +59,15 @@ const io::ParameterSchema& beat_schema() {
       {"atrium.t_up", "1", 0.78, 0, 1, "atrial kick rise, fraction of the period"},
       {"atrium.t_down", "1", 0.90, 0, 1, "atrial kick fall, fraction of the period"},
       {"atrium.width", "1", 0.015, 1e-4, 0.2, "atrial sigmoid width, fraction of the period"},
-      {"lv.R_p", "MPa.m^-3.s", 100, 1, 1e4, "LV Windkessel peripheral resistance", 30, 300},
+      {"lv.R_p", "MPa.m^-3.s", 70, 1, 1e4, "LV Windkessel peripheral resistance", 30, 300},
       {"lv.tau", "s", 1.0, 0.01, 100, "LV Windkessel characteristic time R_p C", 0.4, 2},
-      {"lv.Z_c", "MPa.m^-3.s", 5, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
+      {"lv.Z_c", "MPa.m^-3.s", 3, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
       {"lv.L", "kPa.s^2.m^-3", 10, 0, 1e6, "LV Windkessel inertance", 1, 100},
       {"lv.P_ve", "kPa", 3, 0, 20, "LV Windkessel asymptotic (venous) pressure"},
       {"lv.P_ar0", "kPa", 10.5, 0, 30, "initial aortic pressure"},
       {"lv.P_at0", "kPa", 1.0, 0, 10, "left atrial pressure (and end-diastolic preload)"},
       {"lv.P_at_max", "kPa", 1.6, 0, 10, "left atrial pressure at the kick's top"},
-      {"rv.R_p", "MPa.m^-3.s", 15, 0.1, 1e4, "RV Windkessel peripheral resistance"},
+      {"rv.R_p", "MPa.m^-3.s", 10, 0.1, 1e4, "RV Windkessel peripheral resistance"},
       {"rv.tau", "s", 1.0, 0.01, 100, "RV Windkessel characteristic time R_p C"},
       {"rv.Z_c", "MPa.m^-3.s", 1, 0, 1e3, "RV Windkessel characteristic impedance"},
       {"rv.L", "kPa.s^2.m^-3", 1, 0, 1e6, "RV Windkessel inertance"},

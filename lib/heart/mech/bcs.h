@@ -26,7 +26,7 @@
 // thick and thin filaments rises with the sarcomere length l = l_ref sqrt(1 + 2 e_c),
 //   n0 = 0 for l <= l_min, 1 for l >= l_max, and the C1 smoothstep 3 s^2 - 2 s^3 between,
 //   s = (l - l_min) / (l_max - l_min),
-// defaults l_ref = 2.0 um at end-diastole, l_min = 1.6 um, l_max = 2.2 um: the ascending limb
+// defaults l_ref = 2.2 um at end-diastole, l_min = 1.4 um, l_max = 2.3 um: the ascending limb
 // of the length-tension curve (Chapelle et al. 2012 make n0 a function of the sarcomere
 // extension in the same spirit).
 namespace heart::mech {
@@ -40,7 +40,7 @@ struct BcsParameters {
   double k_atp = 0;   // 1/s
   double k_rs = 0;    // 1/s
   // Starling factor.
-  double l_ref = 2.0, l_min = 1.6, l_max = 2.2;  // um
+  double l_ref = 2.2, l_min = 1.4, l_max = 2.3;  // um
 };
 
 struct BcsState {

@@ -248,7 +248,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       x += a * p;
       r -= a * Ap;
       ++report.cg_iterations;
-      if (r.norm() <= 1e-11 * bnorm) {
+      if (r.norm() <= options_.cg_tolerance * bnorm) {
         converged = true;
         break;
       }

@@ -105,6 +105,9 @@ struct NewtonOptions {
   // Conjugate gradients preconditioned by the last factorisation before refactorising: at most
   // this many iterations (0: factorise every Newton iteration).
   int reuse_iterations = 12;
+  // Relative residual at which those iterations stop: an inexact Newton direction, which the
+  // nonlinear tolerances above then judge.
+  double cg_tolerance = 1e-11;
 };
 
 struct NewtonReport {
