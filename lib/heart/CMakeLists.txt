@@ -56,5 +56,5 @@ target_include_directories(heart PUBLIC
 target_link_libraries(heart PUBLIC
   heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD SuiteSparse::UMFPACK
   ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
-  yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt)
+  yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX)
 vtk_module_autoinit(TARGETS heart MODULES ${VTK_LIBRARIES})

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include "heart/core/error.h"
@@ -166,16 +167,26 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
   // Current volumes and their gradients d_a = dv_e/dx_a = v_e F^-T g_a.
   std::vector<Eigen::Matrix<double, 3, 4>> dv(nc);
   std::vector<double> v(nc), vn(nodal ? nn : 0, 0.0);
-  double energy = 0;
+  // The cells in parallel into per-cell buffers, then scattered in cell order (so that the
+  // sums do not depend on the number of threads).
+  cell_energy_.resize(nc);
+  if (force) cell_force_.resize(nc);
+  if (K) cell_tangent_.resize(nc);
+  bool invalid = false;
+  std::exception_ptr failure;
+#pragma omp parallel for schedule(static)
   for (std::size_t c = 0; c < nc; ++c) {
+    if (invalid) continue;
+    try {
     const auto X = cell_positions(x, mesh_.tets[c]);
     const Eigen::Matrix3d F = X * grad_[c];
     const double J = F.determinant();
-    if (!(J > 0)) return kInf;
+    if (!(J > 0)) {
+      invalid = true;
+      continue;
+    }
     v[c] = J * volume_[c];
     dv[c] = v[c] * F.inverse().transpose() * grad_[c].transpose();
-    if (nodal)
-      for (int a : mesh_.tets[c]) vn[a] += v[c] / 4;
     // Isochoric passive part and active stress.
     const Eigen::Matrix3d C = F.transpose() * F;
     static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
@@ -183,7 +194,10 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
     Sym6 S;
     Tangent6 CC;
     const double W = isochoric_response(*law_, C, R, &S, K ? &CC : nullptr);
-    if (!std::isfinite(W)) return kInf;
+    if (!std::isfinite(W)) {
+      invalid = true;
+      continue;
+    }
     double We = W;
     const double Ta = active_scale * active_[c];
     if (Ta != 0 || fibre_stress_) {
@@ -206,7 +220,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       if (K) CC.diagonal() += viscosity_ * voigt_weights().cwiseInverse();
     }
     We += ew * vol.U(J);
-    energy += volume_[c] * We;
+    cell_energy_[c] = volume_[c] * We;
     if (!force && !K) continue;
     // B (6 x 12): dE_eng = B dx.
     const Eigen::Matrix<double, 4, 3>& g = grad_[c];
@@ -221,14 +235,14 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       }
     const double V0 = volume_[c];
     if (force) {
-      const Eigen::Matrix<double, 12, 1> fe = V0 * B.transpose() * S;
-      for (int a = 0; a < 4; ++a) force->segment<3>(3 * mesh_.tets[c][a]) += fe.segment<3>(3 * a);
+      Eigen::Matrix<double, 12, 1>& fe = cell_force_[c];
+      fe = V0 * B.transpose() * S;
       if (ew > 0)
-        for (int a = 0; a < 4; ++a)
-          force->segment<3>(3 * mesh_.tets[c][a]) += ew * vol.dU(J) * dv[c].col(a);
+        for (int a = 0; a < 4; ++a) fe.segment<3>(3 * a) += ew * vol.dU(J) * dv[c].col(a);
     }
     if (K) {
-      Eigen::Matrix<double, 12, 12> Ke = V0 * B.transpose() * CC * B;
+      Eigen::Matrix<double, 12, 12>& Ke = cell_tangent_[c];
+      Ke = V0 * B.transpose() * CC * B;
       const Eigen::Matrix3d Sm = from_voigt(S);
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) {
@@ -241,10 +255,27 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
                       vol.dU(J) * v[c] * (aa * ab.transpose() - ab * aa.transpose()));
           }
         }
+    }
+    } catch (...) {
+#pragma omp critical
+      if (!failure) failure = std::current_exception();
+      invalid = true;
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+  if (invalid) return kInf;
+  double energy = 0;
+  for (std::size_t c = 0; c < nc; ++c) {
+    energy += cell_energy_[c];
+    if (nodal)
+      for (int a : mesh_.tets[c]) vn[a] += v[c] / 4;
+    if (force)
+      for (int a = 0; a < 4; ++a)
+        force->segment<3>(3 * mesh_.tets[c][a]) += cell_force_[c].segment<3>(3 * a);
+    if (K)
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b)
-          K->add(element_blocks_[16 * c + 4 * a + b], Ke.block<3, 3>(3 * a, 3 * b));
-    }
+          K->add(element_blocks_[16 * c + 4 * a + b], cell_tangent_[c].block<3, 3>(3 * a, 3 * b));
   }
   if (!nodal) return energy;
   // Nodal volumetric energy sum_n V_n U(J_n).

@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Benchmark: one default beat (0.93 s, dt = 7.75 ms, 120 steps) of heart-simulate on the phantom
+# meshed at about 20k, 40k and 80k tetrahedra (or the targets given), with fibres and
+# activation from both endocardia as the pipeline makes them. Prints per mesh: wall time and
+# peak memory (/usr/bin/time), Newton iterations per step, factorisations, CG iterations on
+# reused factors, the largest final residual, time in assembly and in linear solves, and the
+# beat's physiology (EF, peak pressures, stroke volumes, LV power), so that its convergence
+# under refinement shows. Usage: bench/beat.sh [TARGET...]   (build first)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+bin="$root/build/tools"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$bin/heart-phantom" -q -o "$work/phantom.mha"
+printf 'region,t_ms\nlv,0\nrv,0\n' > "$work/onsets.csv"
+printf '%6s %7s %7s %6s %6s %6s %9s %7s %7s | %6s %6s %7s %7s %7s %7s %6s\n' tets wall_s peak_MB \
+  newton factor cg max_res_N assem_s solve_s EF_LV EF_RV P_LV_kPa P_RV_kPa SV_LV SV_RV W_LV
+for target in "${@:-20000 40000 80000}"; do
+  "$bin/heart-mesh" -q "$work/phantom.mha" --target-cells "$target" -o "$work/mesh.vtu" \
+    --surfaces "$work/surfaces.vtp" --rings "$work/rings.vtp"
+  "$bin/heart-fibres" -q "$work/mesh.vtu" --surfaces "$work/surfaces.vtp" -o "$work/fibred.vtu"
+  "$bin/heart-activate" -q "$work/fibred.vtu" --onsets "$work/onsets.csv" \
+    --surfaces "$work/surfaces.vtp" --anisotropy 0.3 --period 0.93 -o "$work/activated.vtu"
+  /usr/bin/time -f "%e %M" -o "$work/time" "$bin/heart-simulate" -q --mesh "$work/activated.vtu" \
+    --surfaces "$work/surfaces.vtp" -o "$work/curves.csv" --summary "$work/beat.csv"
+  read -r wall kb < "$work/time"
+  g() { awk -F, -v k="$1" '$1==k{print $2}' "$work/beat.csv"; }
+  printf '%6d %7.1f %7d %6.2f %6d %6d %9.2e %7.1f %7.1f | %5.1f%% %5.1f%% %7.2f %7.2f %7.1f %7.1f %6.2f\n' \
+    "$(g tetrahedra)" "$wall" $((kb / 1024)) "$(awk "BEGIN{print $(g newton_iterations)/$(g steps)}")" \
+    "$(g factorisations)" "$(g cg_iterations)" "$(g max_final_residual_N)" "$(g assembly_s)" \
+    "$(g linear_solve_s)" "$(awk "BEGIN{print 100*$(g EF_LV)}")" "$(awk "BEGIN{print 100*$(g EF_RV)}")" \
+    "$(g peak_P_LV_kPa)" "$(g peak_P_RV_kPa)" "$(awk "BEGIN{print $(g EDV_LV_mL)-$(g ESV_LV_mL)}")" \
+    "$(awk "BEGIN{print $(g EDV_RV_mL)-$(g ESV_RV_mL)}")" "$(g power_LV_W)"
+done
