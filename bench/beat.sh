@@ -15,7 +15,9 @@ trap 'rm -rf "$work"' EXIT
 printf 'region,t_ms\nlv,0\nrv,0\n' > "$work/onsets.csv"
 printf '%6s %7s %7s %6s %6s %6s %9s %7s %7s | %6s %6s %7s %7s %7s %7s %6s\n' tets wall_s peak_MB \
   newton factor cg max_res_N assem_s solve_s EF_LV EF_RV P_LV_kPa P_RV_kPa SV_LV SV_RV W_LV
-for target in "${@:-20000 40000 80000}"; do
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(20000 40000 80000)
+for target in "${targets[@]}"; do
   "$bin/heart-mesh" -q "$work/phantom.mha" --target-cells "$target" -o "$work/mesh.vtu" \
     --surfaces "$work/surfaces.vtp" --rings "$work/rings.vtp"
   "$bin/heart-fibres" -q "$work/mesh.vtu" --surfaces "$work/surfaces.vtp" -o "$work/fibred.vtu"

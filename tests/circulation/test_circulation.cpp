@@ -94,36 +94,3 @@ TEST(VentricleFlow, AtrialKick) {
   EXPECT_NEAR(atrial_pressure(a, 0.93), 0.8e3, 30);
   EXPECT_EQ(phase_name(Phase::iso_relaxation), "iso_relaxation");
 }
-
-TEST(VentricleFlow, PressureForVolumeInvertsTheOutflowWithItsPotential) {
-  VentricleCirculation c;
-  c.valves = {1e-6, 2e-6, 1e-10, 3e-10};
-  c.windkessel = aorta();
-  c.atrium = {0.8e3, 1.6e3, 0.8, 0.9, 0.02};
-  const double dt = 7.75e-3, t = 0.3, Vn = 120e-6;
-  for (Phase start : {Phase::iso_contraction, Phase::ejection}) {
-    const VentricleState s{{10e3, 0, 0}, start};
-    int phases[4] = {0, 0, 0, 0};
-    for (double dV = -3e-6; dV <= 3e-6; dV += 0.01e-6) {
-      const double V = Vn + dV;
-      const VolumeClosure r = pressure_for_volume(c, s, V, Vn, t, dt);
-      const Outflow o = ventricle_outflow(c, s, r.P, t, dt);
-      ++phases[static_cast<int>(o.phase)];
-      EXPECT_NEAR(o.q, -dV / dt, 1e-9 * std::abs(dV / dt) + 1e-15);
-      const double h = 1e-12;
-      const VolumeClosure p = pressure_for_volume(c, s, V + h, Vn, t, dt),
-                          m = pressure_for_volume(c, s, V - h, Vn, t, dt);
-      // Central differences are exact for the piecewise-linear P but within h |P'| at a kink.
-      EXPECT_NEAR((p.energy - m.energy) / (2 * h), -r.P,
-                  1e-6 * std::abs(r.P) + h * std::max(-p.dPdV, -m.dPdV));
-      if (p.dPdV == m.dPdV) {
-        EXPECT_NEAR((p.P - m.P) / (2 * h), r.dPdV, 1e-3 * std::abs(r.dPdV));
-      }
-      EXPECT_LT(r.dPdV, 0);
-    }
-    // Filling, one isovolumetric phase and ejection are all reached.
-    EXPECT_GT(phases[0], 0);
-    EXPECT_GT(phases[2], 0);
-    EXPECT_GT(phases[start == Phase::ejection ? 3 : 1], 0);
-  }
-}

@@ -45,8 +45,7 @@ void check(Mechanics& problem, const Points& x, double lambda) {
   BlockMatrix& K = problem.matrix();
   Eigen::VectorXd R;
   ASSERT_TRUE(std::isfinite(problem.evaluate(x, lambda, &R, true))) << "an element inverts";
-  Eigen::MatrixXd A = dense(K);
-  for (const auto& t : problem.low_rank()) A += t.w * t.u * t.u.transpose();
+  const Eigen::MatrixXd A = dense(K);
   const double h = 1e-9;  // m
   double force_err = 0, force_scale = 0, tangent_err = 0, tangent_scale = A.norm();
   for (Eigen::Index d = 0; d < x.size(); ++d) {
@@ -192,10 +191,10 @@ TEST(Solid, FibreStressViscosityAndContactTangents) {
   check(problem, perturbed(m.points, 2e-4, 13), 1.0);
 }
 
-TEST(Solid, VolumeDependentCavityPressure) {
-  // P = P0 - k (V - V0): its energy, forces and the tangent with its rank-one term; and a
-  // Newton solve through the Woodbury update ends where the fixed-pressure problem at the
-  // final pressure does.
+TEST(Solid, LowRankTermsAreSolvedExactly) {
+  // (K + sum w u u') dx = b through solve_tangent (Woodbury on the Cholesky factor, and the
+  // CG path on the reused factor after the tangent changes) against a dense solve, with the
+  // cavity volume gradients as u and weights from soft to very stiff.
   Fixture fx;
   const auto& m = fx.land.mesh;
   for (std::size_t d = 0; d < fx.constraints.fixed.size(); ++d) fx.constraints.fixed[d] = 0;
@@ -204,29 +203,29 @@ TEST(Solid, VolumeDependentCavityPressure) {
       for (int i = 0; i < 3; ++i) fx.constraints.fixed[3 * a + i] = 1;
   const Solid solid(m, std::make_shared<Guccione>(10e3, 1, 1, 1), frames(m),
                     {VolumeTreatment::nodal, 1e6});
-  const Cavity cavity = repair_surface(m.points, tagged(fx.land, 1), 0, "endo").cavity;
-  const double V0 = cavity_volume(cavity, m.points), P0 = 3e3, k = 2e3 / (0.02 * V0);
-  CavityLoad load{cavity, {}, [=](double V) {
-                    const double d = V - V0;
-                    return VolumePressure{P0 - k * d, -k, -(P0 * d - 0.5 * k * d * d)};
-                  }};
-  Mechanics problem(solid, fx.constraints, {load}, {});
-  check(problem, perturbed(m.points, 2e-4, 7), 1.0);
-  ASSERT_EQ(problem.low_rank().size(), 1u);
-  Points x = m.points;
+  const Cavity endo = repair_surface(m.points, tagged(fx.land, 1), 0, "endo").cavity;
+  Mechanics problem(solid, fx.constraints, {CavityLoad{endo, {2e3, 2e3}}}, {});
   StaticSolver solver(problem, {});
-  const NewtonReport r = solver.newton(x, 1.0);
-  ASSERT_TRUE(r.converged);
-  EXPECT_LT(r.iterations, 12);
-  const double V = cavity_volume(cavity, x), P = P0 - k * (V - V0);
-  EXPECT_GT(V, 1.005 * V0);
-  EXPECT_LT(P, 0.9 * P0);  // the volume law matters
-  EXPECT_NEAR(problem.cavity_pressures()[0], P, 1e-9 * P0);
-  Mechanics fixed(solid, fx.constraints, {CavityLoad{cavity, {P, P}}}, {});
-  Points y = x;
-  StaticSolver check_solver(fixed, {});
-  const NewtonReport r2 = check_solver.newton(y, 1.0);
-  EXPECT_TRUE(r2.converged);
-  EXPECT_LE(r2.iterations, 1);
-  EXPECT_LT((y - x).cwiseAbs().maxCoeff(), 1e-9 * units::mm);
+  const Points x = perturbed(m.points, 1e-4, 7);
+  const BlockMatrix& K = problem.matrix();
+  const Eigen::VectorXd G = K.restrict(cavity_volume_gradient(endo, x));
+  Eigen::VectorXd u2 = G;
+  for (Eigen::Index i = 0; i < u2.size(); ++i) u2[i] *= std::cos(0.1 * i);
+  for (double w : {1e8, 1e13}) {
+    for (double shift : {0.0, 1e-3}) {
+      // The second pass sees a slightly different tangent: the factor is reused through CG.
+      Points y = x;
+      y.row(2) *= 1 + shift;
+      problem.evaluate(y, 1.0, nullptr, true);
+      const std::vector<LowRankTerm> terms = {{G, w}, {u2, 0.5 * w}};
+      Eigen::MatrixXd A = Eigen::MatrixXd(K.matrix());
+      for (const auto& t : terms) A += t.w * t.u * t.u.transpose();
+      const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(K.free_dofs(), -1, 1);
+      NewtonReport report;
+      const Eigen::VectorXd dx = solver.solve_tangent(b, terms, report);
+      const Eigen::VectorXd exact = A.ldlt().solve(b);
+      EXPECT_LT((dx - exact).norm(), 1e-6 * exact.norm()) << "w " << w << " shift " << shift;
+      EXPECT_LT((A * dx - b).norm(), 1e-6 * b.norm());
+    }
+  }
 }

@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 
 #include <fstream>
+#include <map>
+#include <vector>
 
 #include "heart/io/csv.h"
 #include "support/test_support.h"
@@ -114,4 +116,54 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
   refuse(fmt::format("{1} --params {0}/kick.yaml", ds, mesh), "atrium");
   refuse(fmt::format("{1} --params {0}/nothere.yaml", ds, mesh), "nothere.yaml");
   refuse(fmt::format("--mesh {0}/a.vtu", ds), "--surfaces");
+}
+
+TEST(HeartSimulate, PhantomBeatIsPhysiological) {
+  // The sample patient's pipeline on the phantom at about 20k tetrahedra, one default beat:
+  // DESIGN.md's physiology, all four phases in order in both ventricles. Regression bounds
+  // around the measured beat (LV EF 55.4%, peak 17.1 kPa; RV EF 49.2%, 4.06 kPa).
+  const fs::path d = test::temp_dir();
+  const std::string ds = d.string();
+  auto run = [](const char* tool, const std::string& args) {
+    const auto r = test::run_tool(tool, args);
+    ASSERT_EQ(r.exit_code, 0) << tool << ": " << r.err;
+  };
+  run("heart-phantom", fmt::format("-q -o {0}/labels.mha", ds));
+  run("heart-mesh", fmt::format("-q {0}/labels.mha --target-cells 20000 -o {0}/mesh.vtu "
+                                "--surfaces {0}/s.vtp --rings {0}/rings.vtp",
+                                ds));
+  run("heart-fibres", fmt::format("-q {0}/mesh.vtu --surfaces {0}/s.vtp -o {0}/f.vtu", ds));
+  std::ofstream(d / "on.csv") << "region,t_ms\nlv,0\nrv,0\n";
+  run("heart-activate", fmt::format("-q {0}/f.vtu --onsets {0}/on.csv --surfaces {0}/s.vtp "
+                                    "--anisotropy 0.3 --period 0.93 -o {0}/a.vtu",
+                                    ds));
+  run("heart-simulate", fmt::format("-q --mesh {0}/a.vtu --surfaces {0}/s.vtp -o {0}/c.csv "
+                                    "--summary {0}/b.csv",
+                                    ds));
+  const io::Table b = io::read_csv(d / "b.csv");
+  std::map<std::string, double> q;
+  const auto& names = b.text("quantity");
+  const auto values = b.numbers("value");
+  for (std::size_t i = 0; i < names.size(); ++i) q[names[i]] = values[i];
+  EXPECT_GT(q["EF_LV"], 0.50);
+  EXPECT_LT(q["EF_LV"], 0.65);
+  EXPECT_GT(q["peak_P_LV_kPa"], 14);
+  EXPECT_LT(q["peak_P_LV_kPa"], 18);
+  EXPECT_GT(q["peak_P_RV_kPa"], 3);
+  EXPECT_LT(q["peak_P_RV_kPa"], 5);
+  const double sv_lv = q["EDV_LV_mL"] - q["ESV_LV_mL"], sv_rv = q["EDV_RV_mL"] - q["ESV_RV_mL"];
+  EXPECT_LT(std::abs(sv_lv - sv_rv), 0.1 * sv_lv);
+  EXPECT_GT(q["power_LV_W"], 1);
+  EXPECT_LT(q["power_LV_W"], 2);
+  EXPECT_LT(std::abs(q["volume_return_LV"]), 0.03);
+  EXPECT_LT(std::abs(q["volume_return_RV"]), 0.03);
+  const io::Table c = io::read_csv(d / "c.csv");
+  for (const char* col : {"phase_LV", "phase_RV"}) {
+    std::vector<std::string> seq;
+    for (const auto& p : c.text(col))
+      if (seq.empty() || seq.back() != p) seq.push_back(p);
+    const std::vector<std::string> expected = {"iso_contraction", "ejection", "iso_relaxation",
+                                               "filling", "iso_contraction"};
+    EXPECT_EQ(seq, expected) << col;
+  }
 }

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -56,7 +57,7 @@ class BcsField final : public mech::FibreStress {
   double mean_tension() const {
     double s = 0;
     for (const auto& x : state_) s += x.tau_c;
-    return state_.empty() ? 0 : s / state_.size();
+    return state_.empty() ? 0 : s / static_cast<double>(state_.size());
   }
 
  private:

@@ -59,16 +59,6 @@ struct Outflow {
 Outflow ventricle_outflow(const VentricleCirculation& c, const VentricleState& s, double P_v,
                           double t_in_beat, double dt);
 
-// The inverse, for an implicit coupling: the pressure at which the outflow balances the change
-// of volume over the step, q(P) = -(V - V_n)/dt, with dP/dV (< 0) and the potential
-// Phi(V) = dt (P q - Psi(P)), Psi(P) = integral of q from P_at to P, for which Phi' = -P: the
-// mechanics with this cavity pressure stays conservative.
-struct VolumeClosure {
-  double P = 0, dPdV = 0, energy = 0;
-};
-VolumeClosure pressure_for_volume(const VentricleCirculation& c, const VentricleState& s, double V,
-                                  double V_n, double t_in_beat, double dt);
-
 // The state at the end of the step, once P_v has converged.
 VentricleState ventricle_advance(const VentricleCirculation& c, const VentricleState& s,
                                  const Outflow& converged, double dt);

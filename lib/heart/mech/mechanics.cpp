@@ -66,22 +66,10 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
   if (tangent) K_.set_zero();
   double energy = solid_.evaluate(x, R, tangent ? &K_ : nullptr, active_.at(lambda));
   if (!std::isfinite(energy)) return kInf;
-  if (tangent) low_rank_.clear();
-  pressures_.assign(cavities_.size(), 0.0);
-  for (std::size_t ci = 0; ci < cavities_.size(); ++ci) {
-    const CavityLoad& c = cavities_[ci];
-    double p = c.pressure.at(lambda);
-    if (c.pressure_of_volume) {
-      const VolumePressure vp = c.pressure_of_volume(cavity_volume(c.cavity, x));
-      p = vp.P;
-      energy += vp.energy;
-      if (tangent && vp.dPdV < 0)
-        low_rank_.push_back({K_.restrict(cavity_volume_gradient(c.cavity, x)), -vp.dPdV});
-    } else {
-      energy -= p * cavity_volume(c.cavity, x);
-    }
-    pressures_[ci] = p;
+  for (const auto& c : cavities_) {
+    const double p = c.pressure.at(lambda);
     if (p == 0) continue;
+    energy -= p * cavity_volume(c.cavity, x);
     if (R) *R -= p * cavity_volume_gradient(c.cavity, x);
     if (tangent) {
       const Eigen::SparseMatrix<double> H = cavity_volume_hessian(c.cavity, x);

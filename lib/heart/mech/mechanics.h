@@ -27,22 +27,9 @@ struct Ramp {
   double at(double lambda) const { return start + lambda * (end - start); }
 };
 
-// A cavity pressure that depends on the cavity volume, P = pi(V), as when the circulation
-// closes the loop over a time step (heart/circulation): the energy Phi(V) with Phi' = -pi, so
-// that the problem stays conservative. The tangent gains -pi'(V) G G', a rank-one term that the
-// solver applies by the Sherman-Morrison-Woodbury formula instead of assembling it (it would
-// couple every cavity node with every other one).
-struct VolumePressure {
-  double P = 0;       // Pa
-  double dPdV = 0;    // Pa/m^3, <= 0
-  double energy = 0;  // Phi(V), J
-};
-using PressureOfVolume = std::function<VolumePressure(double V)>;
-
 struct CavityLoad {
   Cavity cavity;
-  Ramp pressure;                                  // Pa
-  PressureOfVolume pressure_of_volume = nullptr;  // replaces `pressure` when set
+  Ramp pressure;  // Pa
 };
 
 // Unilateral contact with a fixed surface, node by node: node n may not move further than
@@ -54,7 +41,7 @@ struct NodeContact {
   std::vector<double> gap, stiffness;
 };
 
-// A low-rank part of the tangent: K_true = K + sum_i w_i u_i u_i' (u_i on the free dofs).
+// A low-rank part of the tangent: K_true = K + sum_i w_i u_i u_i' (u_i on the free dofs, w_i > 0).
 struct LowRankTerm {
   Eigen::VectorXd u;
   double w = 0;
@@ -137,10 +124,6 @@ class Mechanics {
   bool symmetric() const { return faces_.empty(); }
   // The energy is exact (no active fibre stress law without one): the line search may use it.
   bool conservative() const { return symmetric() && solid_.conservative(); }
-  // The low-rank terms of the last tangent evaluation (cavities with pressure_of_volume).
-  const std::vector<LowRankTerm>& low_rank() const { return low_rank_; }
-  // The pressure each cavity had at the last evaluation, Pa.
-  const std::vector<double>& cavity_pressures() const { return pressures_; }
   const Solid& solid() const { return solid_; }
   const std::vector<CavityLoad>& cavities() const { return cavities_; }
 
@@ -152,8 +135,6 @@ class Mechanics {
   Ramp active_{1, 1};
   const Inertia* inertia_ = nullptr;
   BlockMatrix K_;
-  std::vector<LowRankTerm> low_rank_;
-  std::vector<double> pressures_;
 };
 
 // Newton's method and load stepping on a Mechanics problem.
@@ -196,7 +177,7 @@ class StaticSolver {
 
  private:
   Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {
-    return solve_tangent(rhs, problem_.low_rank(), report);
+    return solve_tangent(rhs, {}, report);
   }
   double load_scale();
 

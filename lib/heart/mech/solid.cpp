@@ -178,84 +178,84 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
   for (std::size_t c = 0; c < nc; ++c) {
     if (invalid) continue;
     try {
-    const auto X = cell_positions(x, mesh_.tets[c]);
-    const Eigen::Matrix3d F = X * grad_[c];
-    const double J = F.determinant();
-    if (!(J > 0)) {
-      invalid = true;
-      continue;
-    }
-    v[c] = J * volume_[c];
-    dv[c] = v[c] * F.inverse().transpose() * grad_[c].transpose();
-    // Isochoric passive part and active stress.
-    const Eigen::Matrix3d C = F.transpose() * F;
-    static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
-    const Eigen::Matrix3d& R = frames_.empty() ? kNoFrame : frames_[c];
-    Sym6 S;
-    Tangent6 CC;
-    const double W = isochoric_response(*law_, C, R, &S, K ? &CC : nullptr);
-    if (!std::isfinite(W)) {
-      invalid = true;
-      continue;
-    }
-    double We = W;
-    const double Ta = active_scale * active_[c];
-    if (Ta != 0 || fibre_stress_) {
-      const Eigen::Vector3d f0 = R.row(0).transpose();
-      const Sym6 a = to_voigt(f0 * f0.transpose());
-      const double e1d = 0.5 * (f0.dot(C * f0) - 1);
-      We += Ta * e1d;
-      S += Ta * a;
-      if (fibre_stress_) {
-        double sigma = 0, dsigma = 0;
-        fibre_stress_->stress(static_cast<int>(c), e1d, sigma, dsigma);
-        S += sigma * a;
-        if (K) CC += dsigma * a * a.transpose();
+      const auto X = cell_positions(x, mesh_.tets[c]);
+      const Eigen::Matrix3d F = X * grad_[c];
+      const double J = F.determinant();
+      if (!(J > 0)) {
+        invalid = true;
+        continue;
       }
-    }
-    if (viscosity_ > 0) {
-      const Sym6 dE = to_voigt(0.5 * (C - I3)) - strain_n_[c];
-      We += 0.5 * viscosity_ * dE.dot(voigt_weights().cwiseProduct(dE));
-      S += viscosity_ * dE;
-      if (K) CC.diagonal() += viscosity_ * voigt_weights().cwiseInverse();
-    }
-    We += ew * vol.U(J);
-    cell_energy_[c] = volume_[c] * We;
-    if (!force && !K) continue;
-    // B (6 x 12): dE_eng = B dx.
-    const Eigen::Matrix<double, 4, 3>& g = grad_[c];
-    Eigen::Matrix<double, 6, 12> B;
-    for (int a = 0; a < 4; ++a)
-      for (int m = 0; m < 6; ++m) {
-        const int I = kI[m], Jm = kJ[m];
-        const Eigen::Vector3d row =
-            (I == Jm) ? Eigen::Vector3d(g(a, I) * F.col(I))
-                      : Eigen::Vector3d(g(a, Jm) * F.col(I) + g(a, I) * F.col(Jm));
-        B.block<1, 3>(m, 3 * a) = row.transpose();
+      v[c] = J * volume_[c];
+      dv[c] = v[c] * F.inverse().transpose() * grad_[c].transpose();
+      // Isochoric passive part and active stress.
+      const Eigen::Matrix3d C = F.transpose() * F;
+      static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
+      const Eigen::Matrix3d& R = frames_.empty() ? kNoFrame : frames_[c];
+      Sym6 S;
+      Tangent6 CC;
+      const double W = isochoric_response(*law_, C, R, &S, K ? &CC : nullptr);
+      if (!std::isfinite(W)) {
+        invalid = true;
+        continue;
       }
-    const double V0 = volume_[c];
-    if (force) {
-      Eigen::Matrix<double, 12, 1>& fe = cell_force_[c];
-      fe = V0 * B.transpose() * S;
-      if (ew > 0)
-        for (int a = 0; a < 4; ++a) fe.segment<3>(3 * a) += ew * vol.dU(J) * dv[c].col(a);
-    }
-    if (K) {
-      Eigen::Matrix<double, 12, 12>& Ke = cell_tangent_[c];
-      Ke = V0 * B.transpose() * CC * B;
-      const Eigen::Matrix3d Sm = from_voigt(S);
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) {
-          Ke.block<3, 3>(3 * a, 3 * b) += V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3;
-          if (ew > 0) {
-            // U'' / V0 d_a d_b' + U' v (a_a a_b' - a_b a_a'), a_a = F^-T g_a.
-            const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];
-            Ke.block<3, 3>(3 * a, 3 * b) +=
-                ew * (vol.d2U(J) / V0 * dv[c].col(a) * dv[c].col(b).transpose() +
-                      vol.dU(J) * v[c] * (aa * ab.transpose() - ab * aa.transpose()));
-          }
+      double We = W;
+      const double Ta = active_scale * active_[c];
+      if (Ta != 0 || fibre_stress_) {
+        const Eigen::Vector3d f0 = R.row(0).transpose();
+        const Sym6 a = to_voigt(f0 * f0.transpose());
+        const double e1d = 0.5 * (f0.dot(C * f0) - 1);
+        We += Ta * e1d;
+        S += Ta * a;
+        if (fibre_stress_) {
+          double sigma = 0, dsigma = 0;
+          fibre_stress_->stress(static_cast<int>(c), e1d, sigma, dsigma);
+          S += sigma * a;
+          if (K) CC += dsigma * a * a.transpose();
         }
-    }
+      }
+      if (viscosity_ > 0) {
+        const Sym6 dE = to_voigt(0.5 * (C - I3)) - strain_n_[c];
+        We += 0.5 * viscosity_ * dE.dot(voigt_weights().cwiseProduct(dE));
+        S += viscosity_ * dE;
+        if (K) CC.diagonal() += viscosity_ * voigt_weights().cwiseInverse();
+      }
+      We += ew * vol.U(J);
+      cell_energy_[c] = volume_[c] * We;
+      if (!force && !K) continue;
+      // B (6 x 12): dE_eng = B dx.
+      const Eigen::Matrix<double, 4, 3>& g = grad_[c];
+      Eigen::Matrix<double, 6, 12> B;
+      for (int a = 0; a < 4; ++a)
+        for (int m = 0; m < 6; ++m) {
+          const int I = kI[m], Jm = kJ[m];
+          const Eigen::Vector3d row =
+              (I == Jm) ? Eigen::Vector3d(g(a, I) * F.col(I))
+                        : Eigen::Vector3d(g(a, Jm) * F.col(I) + g(a, I) * F.col(Jm));
+          B.block<1, 3>(m, 3 * a) = row.transpose();
+        }
+      const double V0 = volume_[c];
+      if (force) {
+        Eigen::Matrix<double, 12, 1>& fe = cell_force_[c];
+        fe = V0 * B.transpose() * S;
+        if (ew > 0)
+          for (int a = 0; a < 4; ++a) fe.segment<3>(3 * a) += ew * vol.dU(J) * dv[c].col(a);
+      }
+      if (K) {
+        Eigen::Matrix<double, 12, 12>& Ke = cell_tangent_[c];
+        Ke = V0 * B.transpose() * CC * B;
+        const Eigen::Matrix3d Sm = from_voigt(S);
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) {
+            Ke.block<3, 3>(3 * a, 3 * b) += V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3;
+            if (ew > 0) {
+              // U'' / V0 d_a d_b' + U' v (a_a a_b' - a_b a_a'), a_a = F^-T g_a.
+              const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];
+              Ke.block<3, 3>(3 * a, 3 * b) +=
+                  ew * (vol.d2U(J) / V0 * dv[c].col(a) * dv[c].col(b).transpose() +
+                        vol.dU(J) * v[c] * (aa * ab.transpose() - ab * aa.transpose()));
+            }
+          }
+      }
     } catch (...) {
 #pragma omp critical
       if (!failure) failure = std::current_exception();
