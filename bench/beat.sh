@@ -28,7 +28,7 @@ for target in "${targets[@]}"; do
   read -r wall kb < "$work/time"
   g() { awk -F, -v k="$1" '$1==k{print $2}' "$work/beat.csv"; }
   printf '%6d %7.1f %7d %6.2f %6d %6d %9.2e %7.1f %7.1f | %5.1f%% %5.1f%% %7.2f %7.2f %7.1f %7.1f %6.2f\n' \
-    "$(g tetrahedra)" "$wall" $((kb / 1024)) "$(awk "BEGIN{print $(g newton_iterations)/$(g steps)}")" \
+    "$(g tetrahedra)" "$wall" $((kb / 1024)) "$(awk "BEGIN{print $(g step_newton_iterations)/$(g steps)}")" \
     "$(g factorisations)" "$(g cg_iterations)" "$(g max_final_residual_N)" "$(g assembly_s)" \
     "$(g linear_solve_s)" "$(awk "BEGIN{print 100*$(g EF_LV)}")" "$(awk "BEGIN{print 100*$(g EF_RV)}")" \
     "$(g peak_P_LV_kPa)" "$(g peak_P_RV_kPa)" "$(awk "BEGIN{print $(g EDV_LV_mL)-$(g ESV_LV_mL)}")" \

@@ -80,9 +80,9 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
       "{} tetrahedra, {} steps: {} Newton iterations ({:.2f} per step), {} factorisations ({} "
       "shifted), {} CG iterations on reused factors, largest final residual {:.2e} N; {:.1f} s "
       "(assembly {:.1f} s, linear solves {:.1f} s)",
-      mesh.tets.size(), s.steps, s.newton_iterations, double(s.newton_iterations) / s.steps,
-      s.factorisations, s.shifted_factorisations, s.cg_iterations, s.max_final_residual, s.seconds,
-      s.assembly_seconds, s.solve_seconds);
+      mesh.tets.size(), s.steps, s.step_iterations, double(s.step_iterations) / s.steps,
+      s.solver.factorisations, s.solver.shifted_factorisations, s.solver.cg_iterations,
+      s.max_final_residual, s.seconds, s.solver.assembly_seconds, s.solver.solve_seconds);
   io::write_csv(out.add(output), r.curves);
   if (!a.series.empty())
     io::write_pvd(out.add(a.series), frames, std::filesystem::path(a.series).parent_path());
@@ -100,14 +100,11 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
     }
     rows.insert(rows.end(), {{"beat_change", s.beat_change},
                              {"steps", double(s.steps)},
-                             {"newton_iterations", double(s.newton_iterations)},
-                             {"factorisations", double(s.factorisations)},
-                             {"shifted_factorisations", double(s.shifted_factorisations)},
-                             {"cg_iterations", double(s.cg_iterations)},
-                             {"max_final_residual_N", s.max_final_residual},
-                             {"assembly_s", s.assembly_seconds},
-                             {"linear_solve_s", s.solve_seconds},
-                             {"total_s", s.seconds}});
+                             {"step_newton_iterations", double(s.step_iterations)},
+                             {"max_final_residual_N", s.max_final_residual}});
+    const auto solver_rows = s.solver.rows();
+    rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
+    rows.push_back({"total_s", s.seconds});
     io::write_csv(out.add(a.summary), io::quantity_table(rows));
   }
   out.commit();
@@ -202,8 +199,8 @@ int main(int argc, char** argv) {
     spdlog::info(
         "{} tetrahedra, {} free dofs: {} Newton iterations, {} factorisations, {:.2f} s "
         "(assembly {:.2f} s, linear solves {:.2f} s); factor nonzeros {:.3g}",
-        mesh.tets.size(), r.free_dofs, r.iterations, r.factorisations, seconds, r.assembly_seconds,
-        r.solve_seconds, r.factor_nonzeros);
+        mesh.tets.size(), r.free_dofs, r.solver.iterations, r.solver.factorisations, seconds,
+        r.solver.assembly_seconds, r.solver.solve_seconds, r.factor_nonzeros);
     cli::OutputFiles out;
     io::write_csv(out.add(output), r.path);
     if (!deformed.empty()) {
@@ -213,21 +210,16 @@ int main(int argc, char** argv) {
       mesh.point_data["displacement_mm"] = std::move(u);
       io::write_tet_mesh(out.add(deformed), mesh);
     }
-    if (!summary.empty())
-      io::write_csv(
-          out.add(summary),
-          io::quantity_table({{"tetrahedra", double(mesh.tets.size())},
-                              {"free_dofs", double(r.free_dofs)},
-                              {"matrix_blocks", double(r.blocks)},
-                              {"factor_nonzeros", r.factor_nonzeros},
-                              {"newton_iterations", double(r.iterations)},
-                              {"factorisations", double(r.factorisations)},
-                              {"lu_factorisations", double(r.lu_factorisations)},
-                              {"shifted_factorisations", double(r.shifted_factorisations)},
-                              {"cg_iterations", double(r.cg_iterations)},
-                              {"assembly_s", r.assembly_seconds},
-                              {"linear_solve_s", r.solve_seconds},
-                              {"total_s", seconds}}));
+    if (!summary.empty()) {
+      std::vector<std::pair<std::string, double>> rows = {{"tetrahedra", double(mesh.tets.size())},
+                                                          {"free_dofs", double(r.free_dofs)},
+                                                          {"matrix_blocks", double(r.blocks)},
+                                                          {"factor_nonzeros", r.factor_nonzeros}};
+      const auto solver_rows = r.solver.rows();
+      rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
+      rows.push_back({"total_s", seconds});
+      io::write_csv(out.add(summary), io::quantity_table(rows));
+    }
     out.commit();
   });
 }

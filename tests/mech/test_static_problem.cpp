@@ -73,5 +73,5 @@ TEST(StaticProblem, LandProblem1CoarseRegression) {
       read_static_problem(HEART_SOURCE_DIR "/samples/verification/land2015_p1.yaml"), beam.mesh,
       beam.surfaces, "beam");
   EXPECT_NEAR(r.path.numbers("tip_z_mm").back(), 2.868, 0.002);
-  EXPECT_GT(r.lu_factorisations, 0);  // the follower face load is not symmetric
+  EXPECT_GT(r.solver.lu_factorisations, 0);  // the follower face load is not symmetric
 }

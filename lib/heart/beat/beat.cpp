@@ -406,7 +406,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
                    e.what());
     }
     mech.set_inertia(nullptr);
-    sum.newton_iterations += report.iterations;
+    sum.step_iterations += report.iterations;
     sum.max_final_residual = std::max(sum.max_final_residual, report.residuals.back());
     // Accept: circulation, active states, velocities.
     circulation::Outflow out[2];
@@ -468,11 +468,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
                     std::abs(last.ESV[v] - prev.ESV[v]) / prev.ESV[v]});
   }
   sum.steps = steps;
-  sum.factorisations = solver.total_factorisations();
-  sum.shifted_factorisations = solver.total_shifted_factorisations();
-  sum.cg_iterations = solver.total_cg_iterations();
-  sum.assembly_seconds = solver.assembly_seconds();
-  sum.solve_seconds = solver.solve_seconds();
+  sum.solver = solver.totals();
   sum.seconds = seconds_since(clock);
   result.x = x;
   return result;

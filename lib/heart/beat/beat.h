@@ -55,11 +55,10 @@ struct BeatSummary {
   // Beat-to-beat change of EDV and ESV (relative), from the second beat on.
   double beat_change = 0;
   int ventricles = 1;
-  int steps = 0, newton_iterations = 0, factorisations = 0;
-  int shifted_factorisations = 0;  // of those, of K + tau I (an indefinite tangent)
-  int cg_iterations = 0;           // on reused factors
-  double max_final_residual = 0;   // N
-  double seconds = 0, assembly_seconds = 0, solve_seconds = 0;
+  int steps = 0, step_iterations = 0;  // time steps, and their Newton iterations
+  mech::SolverTotals solver;           // all the Newton work, the static preload's included
+  double max_final_residual = 0;       // N
+  double seconds = 0;
   std::vector<std::string> events;  // valve events, "t_s ventricle phase"
 };
 

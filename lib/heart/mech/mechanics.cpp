@@ -194,14 +194,24 @@ class LowRankSolve {
 
 }  // namespace
 
-void StaticSolver::count(const NewtonReport& report) {
-  total_iterations_ += report.iterations;
-  total_factorisations_ += report.factorisations;
-  total_lu_factorisations_ += report.lu_factorisations;
-  total_shifted_factorisations_ += report.shifted_factorisations;
-  total_cg_iterations_ += report.cg_iterations;
-  assembly_seconds_ += report.assembly_seconds;
-  solve_seconds_ += report.solve_seconds;
+void SolverTotals::add(const NewtonReport& r) {
+  iterations += r.iterations;
+  factorisations += r.factorisations;
+  lu_factorisations += r.lu_factorisations;
+  shifted_factorisations += r.shifted_factorisations;
+  cg_iterations += r.cg_iterations;
+  assembly_seconds += r.assembly_seconds;
+  solve_seconds += r.solve_seconds;
+}
+
+std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
+  return {{"newton_iterations", double(iterations)},
+          {"factorisations", double(factorisations)},
+          {"lu_factorisations", double(lu_factorisations)},
+          {"shifted_factorisations", double(shifted_factorisations)},
+          {"cg_iterations", double(cg_iterations)},
+          {"assembly_s", assembly_seconds},
+          {"linear_solve_s", solve_seconds}};
 }
 
 Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,

@@ -108,6 +108,15 @@ struct NewtonReport {
   double assembly_seconds = 0, solve_seconds = 0;
 };
 
+// A solver's running totals, and the quantity,value rows a summary CSV gives them.
+struct SolverTotals {
+  int iterations = 0, factorisations = 0, lu_factorisations = 0, shifted_factorisations = 0;
+  int cg_iterations = 0;
+  double assembly_seconds = 0, solve_seconds = 0;
+  void add(const NewtonReport& r);
+  std::vector<std::pair<std::string, double>> rows() const;
+};
+
 class Mechanics {
  public:
   Mechanics(const Solid& solid, Constraints constraints, std::vector<CavityLoad> cavities,
@@ -164,15 +173,8 @@ class StaticSolver {
   Eigen::VectorXd solve_tangent(const Eigen::VectorXd& rhs, const std::vector<LowRankTerm>& terms,
                                 NewtonReport& report);
   // The counters of solve_tangent calls made from outside, added to the totals.
-  void count(const NewtonReport& report);
-
-  int total_iterations() const { return total_iterations_; }
-  int total_factorisations() const { return total_factorisations_; }
-  int total_lu_factorisations() const { return total_lu_factorisations_; }
-  int total_shifted_factorisations() const { return total_shifted_factorisations_; }
-  int total_cg_iterations() const { return total_cg_iterations_; }
-  double assembly_seconds() const { return assembly_seconds_; }
-  double solve_seconds() const { return solve_seconds_; }
+  void count(const NewtonReport& report) { totals_.add(report); }
+  const SolverTotals& totals() const { return totals_; }
   double factor_nonzeros() { return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0; }
 
  private:
@@ -185,12 +187,10 @@ class StaticSolver {
   NewtonOptions options_;
   SparseCholesky cholesky_;
   SparseLU lu_;
-  int total_iterations_ = 0, total_factorisations_ = 0, total_lu_factorisations_ = 0;
-  int total_shifted_factorisations_ = 0, total_cg_iterations_ = 0;
+  SolverTotals totals_;
   bool reusable_factor_ = false;
   double shift_ = 0;
   double load_scale_ = -1;
-  double assembly_seconds_ = 0, solve_seconds_ = 0;
 };
 
 }  // namespace heart::mech

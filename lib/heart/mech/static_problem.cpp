@@ -261,13 +261,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     previous = s;
   }
   result.x = x;
-  result.iterations = solver.total_iterations();
-  result.factorisations = solver.total_factorisations();
-  result.lu_factorisations = solver.total_lu_factorisations();
-  result.shifted_factorisations = solver.total_shifted_factorisations();
-  result.cg_iterations = solver.total_cg_iterations();
-  result.assembly_seconds = solver.assembly_seconds();
-  result.solve_seconds = solver.solve_seconds();
+  result.solver = solver.totals();
   result.factor_nonzeros = solver.factor_nonzeros();
   result.free_dofs = mech.matrix().free_dofs();
   result.blocks = mech.matrix().blocks();

@@ -49,9 +49,8 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
 struct StaticResult {
   io::Table path;  // one row per converged load step: stage, loads, iterations, probe x,y,z (mm)
   Points x;        // final positions
-  int iterations = 0, factorisations = 0, lu_factorisations = 0, shifted_factorisations = 0;
-  int cg_iterations = 0;
-  double assembly_seconds = 0, solve_seconds = 0, factor_nonzeros = 0;
+  SolverTotals solver;
+  double factor_nonzeros = 0;
   std::size_t free_dofs = 0, blocks = 0;
 };
 
