@@ -205,7 +205,7 @@ struct Coupled {
       // Backtracking on the merit |R|^2/tol^2 + sum r^2/tol^2.
       Points y = x;
       double Q[2] = {0, 0};
-      bool accepted = false;
+      bool accepted = false, inverted = true;
       double alpha = 1;
       for (; alpha > 1e-4; alpha *= 0.5) {
         for (Eigen::Index n = 0; n < x.cols(); ++n)
@@ -215,16 +215,17 @@ struct Coupled {
         // The full step usually succeeds: assemble its tangent right away.
         const bool ok = evaluate(y, Q, alpha == 1, trial);
         rep.assembly_seconds += seconds_since(ta);
+        inverted = inverted && !ok;
         if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
           accepted = true;
           break;
         }
       }
       if (!accepted)
-        fail_runtime(
-            "no step along the Newton direction reduces the residual; |R| (N) / "
-            "largest volume residual (mL) per iteration:{}",
-            history);
+        fail_runtime("{}; |R| (N) / largest volume residual (mL) per iteration:{}",
+                     inverted ? "every step along the Newton direction inverts an element"
+                              : "no step along the Newton direction reduces the residual",
+                     history);
       x = y;
       for (int c = 0; c < nv; ++c) P[c] = Q[c];
       if (alpha == 1) {

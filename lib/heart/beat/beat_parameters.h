@@ -5,7 +5,7 @@
 //
 // The active stress scale. The paper's sigma0 (4-10 MPa), k0 (3-9 MPa) and mu (0.07-0.6 MPa s)
 // were tuned on plain, locking tetrahedra, which are far stiffer than the tissue they stand
-// for. With a locking-free solid they invert elements. heartcal keeps the paper's names,
+// for, and are far too strong for a locking-free solid. heartcal keeps the paper's names,
 // values and ranges and multiplies sigma0, k0 and mu by active.stress_scale. Its default,
 // 0.06, was chosen once so that the default parameters give a physiological beat on the
 // bundled phantom (LV EF 54%, peak LV pressure 16.8 kPa on its 10k-tetrahedra mesh): sigma0 =
