@@ -6,6 +6,7 @@ add_library(heart STATIC
   cli/output_files.cpp
   cli/progress.cpp
   cli/tool.cpp
+  core/parallel.cpp
   core/units.cpp
   circulation/ventricle_flow.cpp
   circulation/windkessel.cpp
@@ -56,5 +57,5 @@ target_include_directories(heart PUBLIC
 target_link_libraries(heart PUBLIC
   heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD SuiteSparse::UMFPACK
   ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
-  yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt OpenMP::OpenMP_CXX)
+  yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt Threads::Threads)
 vtk_module_autoinit(TARGETS heart MODULES ${VTK_LIBRARIES})

@@ -3,11 +3,12 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
-#include <exception>
 #include <limits>
 
 #include "heart/core/error.h"
+#include "heart/core/parallel.h"
 #include "heart/mesh/tet_mesh_ops.h"
 
 namespace heart::mech {
@@ -172,12 +173,10 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
   cell_energy_.resize(nc);
   if (force) cell_force_.resize(nc);
   if (K) cell_tangent_.resize(nc);
-  bool invalid = false;
-  std::exception_ptr failure;
-#pragma omp parallel for schedule(static)
-  for (std::size_t c = 0; c < nc; ++c) {
-    if (invalid) continue;
-    try {
+  std::atomic<bool> invalid{false};
+  parallel_for(nc, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      if (invalid.load(std::memory_order_relaxed)) return;
       const auto X = cell_positions(x, mesh_.tets[c]);
       const Eigen::Matrix3d F = X * grad_[c];
       const double J = F.determinant();
@@ -256,13 +255,8 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
             }
           }
       }
-    } catch (...) {
-#pragma omp critical
-      if (!failure) failure = std::current_exception();
-      invalid = true;
     }
-  }
-  if (failure) std::rethrow_exception(failure);
+  });
   if (invalid) return kInf;
   double energy = 0;
   for (std::size_t c = 0; c < nc; ++c) {
