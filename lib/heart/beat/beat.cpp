@@ -422,7 +422,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
         // The crossing of the threshold pressure, interpolated in the step.
         const double threshold = (before == Phase::filling || state[v].phase == Phase::filling)
                                      ? out[v].P_at
-                                     : out[v].P_ar;
+                                     : out[v].P_open;
         const double theta =
             std::clamp((threshold - Pn) / (P[v] - Pn == 0 ? 1 : P[v] - Pn), 0.0, 1.0);
         const std::string e = fmt::format("{:.5f} {} {}", t0 + theta * dt, v == 0 ? "LV" : "RV",

@@ -33,6 +33,7 @@ Outflow ventricle_outflow(const VentricleCirculation& c, const VentricleState& s
   Outflow o;
   o.P_at = atrial_pressure(c.atrium, t);
   artery.a = std::max(artery.a, o.P_at);
+  o.P_open = artery.a;
   o.P_ar = artery.a;  // valve closed
   if (P_v <= o.P_at) {
     o.phase = Phase::filling;

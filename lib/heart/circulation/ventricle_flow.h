@@ -53,6 +53,7 @@ struct Outflow {
   double q = 0, dq = 0;  // m^3/s and dq/dP_v
   Phase phase = Phase::filling;
   double P_at = 0, P_ar = 0, q_ar = 0;  // Pa, Pa, m^3/s (valve flow into the artery)
+  double P_open = 0;  // Pa, the arterial valve's opening pressure (the closed Windkessel's)
 };
 
 // From the state at the start of a step of length dt ending at t_in_beat.
