@@ -1,6 +1,7 @@
 // The beat on the Land et al. 2015 ellipsoid (one ventricle, 1,140 tetrahedra): the four phases
 // in order with the volume held in the isovolumetric ones, first-order convergence of the
 // volume curve in the time step, and observations that vary smoothly with a parameter.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -10,6 +11,7 @@
 
 #include "heart/beat/beat.h"
 #include "heart/core/units.h"
+#include "heart/mech/static_problem.h"
 #include "heart/phantom/benchmarks.h"
 
 using namespace heart;
@@ -110,4 +112,46 @@ TEST(Beat, ObservationsAreSmoothInTheActiveStress) {
     EXPECT_NE(d1, 0.0);
     EXPECT_NEAR(d1, d2, 0.02 * std::abs(d2)) << (k == 0 ? "ESV" : "peak pressure");
   }
+}
+
+TEST(Beat, PassiveFillingReachesTheStaticSolution) {
+  // No active stress, a near-rigid base, no pericardium, and an atrial kick held from 0.3 to
+  // 0.93 of the period: 0.4 s into its plateau the filling has all but stopped (0.4% of the
+  // displacement apart when measured), so the beat's state must be the static solution of
+  // the FEM core at the beat's own cavity pressure (inertia and viscosity vanish with the
+  // rates).
+  const Ellipsoid& e = ellipsoid();
+  const int frames = 30, steps = 4 * frames, probe = static_cast<int>(0.75 * steps);
+  Points at_probe;
+  io::Parameters p = io::parse_parameters(kEllipsoid, "test.yaml", beat::beat_schema());
+  for (const auto& [key, value] :
+       std::vector<std::pair<std::string, double>>{{"beat.frames", frames},
+                                                   {"active.sigma0", 0},
+                                                   {"active.k0", 0},
+                                                   {"boundary.k_b", 1e11},  // 1e5 kPa/mm
+                                                   {"boundary.pericardium_stiffness", 0},
+                                                   {"atrium.t_up", 0.3},
+                                                   {"atrium.t_down", 0.93}})
+    p.set_si(key, value);
+  beat::BeatOptions o;
+  o.on_step = [&](int step, double, const Points& x) {
+    if (step == probe) at_probe = x;
+  };
+  const auto r =
+      beat::simulate_beat(e.land.mesh, e.land.surfaces, beat::beat_parameters(p), o, "ellipsoid");
+  const double P = r.curves.numbers("P_LV_kPa")[probe], V = r.curves.numbers("V_LV_mL")[probe];
+  const double V0 = r.curves.numbers("V_LV_mL")[0];
+  EXPECT_GT(V, V0 * 1.005);  // the kick has filled the ventricle
+  const mech::StaticProblem sp = mech::parse_static_problem(
+      fmt::format("material: {{law: mooney_rivlin, c1: 7 kPa, c2: 7 kPa}}\n"
+                  "volume: {{treatment: nodal, K: 13 MPa, element_fraction: 0.0005}}\n"
+                  "fixed: [4]\ncavity: 1\nstages:\n  - {{steps: 8, cavity_pressure: {} kPa}}\n",
+                  P),
+      "static.yaml");
+  const auto s = mech::run_static_problem(sp, e.land.mesh, e.land.surfaces, "ellipsoid", nullptr);
+  // Largest nodal difference against the displacement at the probe step.
+  const double diff = (s.x - at_probe).colwise().norm().maxCoeff();
+  const double disp = (at_probe - e.land.mesh.points).colwise().norm().maxCoeff();
+  std::printf("static against the beat: %.3g mm of %.3g mm\n", diff * 1e3, disp * 1e3);
+  EXPECT_LT(diff, 0.01 * disp);
 }
