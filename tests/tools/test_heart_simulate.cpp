@@ -121,7 +121,7 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
 TEST(HeartSimulate, PhantomBeatIsPhysiological) {
   // The sample patient's pipeline on the phantom at about 20k tetrahedra, one default beat:
   // DESIGN.md's physiology, all four phases in order in both ventricles. Regression bounds
-  // around the measured beat (LV EF 55.4%, peak 17.1 kPa; RV EF 49.2%, 4.06 kPa).
+  // around the measured beat (LV EF 54.9%, peak 17.26 kPa; RV EF 49.1%, 4.08 kPa).
   const fs::path d = test::temp_dir();
   const std::string ds = d.string();
   auto run = [](const char* tool, const std::string& args) {

@@ -11,6 +11,10 @@ namespace heart::beat {
 //    K 13 MPa; c1 = c2 = 7 kPa, Table 1's lower end), with the stress scale, the Starling
 //    lengths, c1, c2 and the LV R_p and Z_c chosen together once so that the bundled phantom's
 //    default beat is physiological (DESIGN.md's criteria), all within Table 1's ranges;
+//  - the Windkessels' asymptotic pressures P_ve (6.5 and 1 kPa) so that the beat is nearly
+//    periodic from the start: over three beats the end-diastolic arterial pressures go 10.5,
+//    10.24, 10.20, 10.19 kPa (aortic) and 1.40, 1.48, 1.53, 1.55 kPa (pulmonary) on the 10k
+//    phantom (with 3 and 0.5 kPa the aortic one fell to 7 kPa);
 //  - RV Windkessel: the pulmonary resistance about 1/7 of the systemic one, a similar tau
 //    (so a larger compliance), small impedance and inertance;
 //  - atrial and arterial pressures: Schaeffler and Schmidt 1999 ranges (LA 6-8 mmHg with a
@@ -64,7 +68,7 @@ const io::ParameterSchema& beat_schema() {
       {"lv.tau", "s", 1.0, 0.01, 100, "LV Windkessel characteristic time R_p C", 0.4, 2},
       {"lv.Z_c", "MPa.m^-3.s", 3, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
       {"lv.L", "kPa.s^2.m^-3", 10, 0, 1e6, "LV Windkessel inertance", 1, 100},
-      {"lv.P_ve", "kPa", 3, 0, 20, "LV Windkessel asymptotic (venous) pressure"},
+      {"lv.P_ve", "kPa", 6.5, 0, 20, "LV Windkessel asymptotic (venous) pressure"},
       {"lv.P_ar0", "kPa", 10.5, 0, 30, "initial aortic pressure"},
       {"lv.P_at0", "kPa", 1.0, 0, 10, "left atrial pressure (and end-diastolic preload)"},
       {"lv.P_at_max", "kPa", 1.6, 0, 10, "left atrial pressure at the kick's top"},
@@ -72,7 +76,7 @@ const io::ParameterSchema& beat_schema() {
       {"rv.tau", "s", 1.0, 0.01, 100, "RV Windkessel characteristic time R_p C"},
       {"rv.Z_c", "MPa.m^-3.s", 1, 0, 1e3, "RV Windkessel characteristic impedance"},
       {"rv.L", "kPa.s^2.m^-3", 1, 0, 1e6, "RV Windkessel inertance"},
-      {"rv.P_ve", "kPa", 0.5, 0, 20, "RV Windkessel asymptotic (venous) pressure"},
+      {"rv.P_ve", "kPa", 1.0, 0, 20, "RV Windkessel asymptotic (venous) pressure"},
       {"rv.P_ar0", "kPa", 1.4, 0, 30, "initial pulmonary arterial pressure"},
       {"rv.P_at0", "kPa", 0.4, 0, 10, "right atrial pressure (and end-diastolic preload)"},
       {"rv.P_at_max", "kPa", 0.8, 0, 10, "right atrial pressure at the kick's top"},
