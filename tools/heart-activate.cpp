@@ -1,11 +1,10 @@
 // heart-activate: anisotropic multi-front Eikonal depolarisation and restitution repolarisation.
 #include <spdlog/spdlog.h>
 
-#include <chrono>
-
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
+#include "heart/core/stopwatch.h"
 #include "heart/core/units.h"
 #include "heart/ep/activation.h"
 #include "heart/io/vtk_files.h"
@@ -49,11 +48,10 @@ int main(int argc, char** argv) {
     const Onsets onsets = read_onsets(onsets_path);
     const EikonalMedium medium{velocity_mm_s * units::mm, r, onset_radius_mm * units::mm};
     const Restitution rest{apd_max_ms * units::ms, tau_ms * units::ms, period_s};
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch start;
     const Activation a =
         activate(mesh, surfaces ? &*surfaces : nullptr, onsets, medium, rest, mesh_path);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = start.seconds();
     DataArray act{1, false, {}}, rep{1, false, {}};
     for (double t : a.depolarisation) act.values.push_back(t / units::ms);
     for (double t : a.repolarisation) rep.values.push_back(t / units::ms);

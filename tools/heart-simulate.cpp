@@ -4,13 +4,13 @@
 #include <malloc.h>
 #include <spdlog/spdlog.h>
 
-#include <chrono>
 #include <optional>
 
 #include "heart/beat/beat.h"
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
+#include "heart/core/stopwatch.h"
 #include "heart/core/units.h"
 #include "heart/io/csv.h"
 #include "heart/io/parameters.h"
@@ -191,11 +191,10 @@ int main(int argc, char** argv) {
       for (Eigen::Index n = 0; n < mesh.points.cols(); ++n)
         for (int k = 0; k < 3; ++k) (*initial)(k, n) += u.values[3 * n + k] * units::mm;
     }
-    const auto start = std::chrono::steady_clock::now();
+    const Stopwatch start;
     const mech::StaticResult r =
         mech::run_static_problem(problem, mesh, surfaces, mesh_path, initial ? &*initial : nullptr);
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = start.seconds();
     spdlog::info(
         "{} tetrahedra, {} free dofs: {} Newton iterations, {} factorisations, {:.2f} s "
         "(assembly {:.2f} s, linear solves {:.2f} s); factor nonzeros {:.3g}",

@@ -6,13 +6,13 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
 #include <memory>
 
 #include "heart/core/error.h"
+#include "heart/core/stopwatch.h"
 #include "heart/core/units.h"
 #include "heart/mech/bcs.h"
 #include "heart/mesh/cavity.h"
@@ -119,10 +119,6 @@ std::vector<double> cell_means(const TetMesh& mesh, const std::string& name,
   return out;
 }
 
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-}
-
 // One time step of the coupled problem: Newton on the positions and the cavity pressures,
 //   R(x, P) = f(x) - sum_c P_c G_c(x) = 0,   r_c = V_c(x) - V_c^n + dt q_c(P_c) = 0,
 // eliminating dP_c = w_c (-r_c - G_c' dx), w_c = 1/(dt q_c'), so that
@@ -172,9 +168,9 @@ struct Coupled {
     mech::NewtonReport rep;
     std::string history;
     Residual res, trial;
-    const auto t0 = std::chrono::steady_clock::now();
+    const Stopwatch t0;
     if (!evaluate(x, P, true, res)) fail_runtime("the predictor inverts an element");
-    rep.assembly_seconds += seconds_since(t0);
+    rep.assembly_seconds += t0.seconds();
     for (int it = 0;; ++it) {
       double rmax = 0;
       for (int c = 0; c < nv; ++c) rmax = std::max(rmax, std::abs(res.r[c]));
@@ -211,10 +207,10 @@ struct Coupled {
         for (Eigen::Index n = 0; n < x.cols(); ++n)
           y.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
         for (int c = 0; c < nv; ++c) Q[c] = P[c] + alpha * dP[c];
-        const auto ta = std::chrono::steady_clock::now();
+        const Stopwatch ta;
         // The full step usually succeeds: assemble its tangent right away.
         const bool ok = evaluate(y, Q, alpha == 1, trial);
-        rep.assembly_seconds += seconds_since(ta);
+        rep.assembly_seconds += ta.seconds();
         inverted = inverted && !ok;
         if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
           accepted = true;
@@ -231,9 +227,9 @@ struct Coupled {
       if (alpha == 1) {
         std::swap(res, trial);
       } else {
-        const auto tb = std::chrono::steady_clock::now();
+        const Stopwatch tb;
         evaluate(x, P, true, res);
-        rep.assembly_seconds += seconds_since(tb);
+        rep.assembly_seconds += tb.seconds();
       }
     }
     solver.count(rep);
@@ -246,7 +242,7 @@ struct Coupled {
 BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
                          const BeatParameters& params, const BeatOptions& options,
                          const std::string& source) {
-  const auto clock = std::chrono::steady_clock::now();
+  const Stopwatch clock;
   if (options.beats < 1) fail_input("--beats must be at least 1");
   const std::size_t nc = mesh.tets.size();
   const Eigen::Index nn = mesh.points.cols();
@@ -470,7 +466,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   }
   sum.steps = steps;
   sum.solver = solver.totals();
-  sum.seconds = seconds_since(clock);
+  sum.seconds = clock.seconds();
   result.x = x;
   return result;
 }

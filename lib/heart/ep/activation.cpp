@@ -1,10 +1,10 @@
 #include "heart/ep/activation.h"
 
 #include <algorithm>
-#include <chrono>
 #include <map>
 
 #include "heart/core/error.h"
+#include "heart/core/stopwatch.h"
 #include "heart/core/units.h"
 
 namespace heart {
@@ -78,9 +78,9 @@ Activation activate(const TetMesh& mesh, const SurfaceMesh* surfaces, const Onse
     }
   }
   Activation a;
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch start;
   a.depolarisation = solver.solve(prescribed);
-  a.solve_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  a.solve_seconds = start.seconds();
   a.local_solves = solver.updates();
   a.apd = restitution_apd(r.apd_max, r.tau, r.period, &a.restitution_beats);
   a.repolarisation = a.depolarisation;

@@ -4,11 +4,11 @@
 
 #include <Eigen/Dense>
 
-#include <chrono>
 #include <cmath>
 #include <limits>
 
 #include "heart/core/error.h"
+#include "heart/core/stopwatch.h"
 #include "heart/mesh/tet_mesh_ops.h"
 
 namespace heart::mech {
@@ -20,10 +20,6 @@ Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& u) {
   Eigen::Matrix3d m;
   m << 0, -u.z(), u.y(), u.z(), 0, -u.x(), -u.y(), u.x(), 0;
   return m;
-}
-
-double seconds_since(std::chrono::steady_clock::time_point t) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
 }
 
 BlockMatrix make_matrix(const Solid& solid, const std::vector<char>& fixed,
@@ -217,7 +213,7 @@ std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
 Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
                                             const std::vector<LowRankTerm>& low_rank,
                                             NewtonReport& report) {
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch start;
   const auto& A = problem_.matrix().matrix();
   Eigen::VectorXd dx;
   // The tangent changes little from one Newton iteration (and load step) to the next: CG
@@ -256,7 +252,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       rz = rz_next;
     }
     if (converged) {
-      report.solve_seconds += seconds_since(start);
+      report.solve_seconds += start.seconds();
       return x;
     }
   }
@@ -296,7 +292,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
     lu_.factorize(A);
     solve_with(lu_);
   }
-  report.solve_seconds += seconds_since(start);
+  report.solve_seconds += start.seconds();
   return dx;
 }
 
@@ -317,9 +313,9 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
   const double floor = options_.load_tolerance * load_scale();
   BlockMatrix& K = problem_.matrix();
   Eigen::VectorXd Rfull;
-  auto start = std::chrono::steady_clock::now();
+  auto start = Stopwatch();
   double energy = problem_.evaluate(x, lambda, &Rfull, true);
-  report.assembly_seconds += seconds_since(start);
+  report.assembly_seconds += start.seconds();
   if (!std::isfinite(energy)) return report;
   Eigen::VectorXd R = K.restrict(Rfull);
   const double r0 = R.norm();
@@ -345,9 +341,9 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
     if (it > 0) {
       // The tangent at the accepted state, assembled only now that another iteration is due
       // (its residual came with the line search).
-      start = std::chrono::steady_clock::now();
+      start = Stopwatch();
       problem_.evaluate(x, lambda, nullptr, true);
-      report.assembly_seconds += seconds_since(start);
+      report.assembly_seconds += start.seconds();
     }
     const Eigen::VectorXd dx = K.extend(linear_solve(-R, report));
     const Eigen::VectorXd dx_free = K.restrict(dx);
@@ -360,9 +356,9 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
     Eigen::VectorXd trial_R;
     auto try_step = [&](double a) {
       for (int n = 0; n < x.cols(); ++n) trial.col(n) = x.col(n) + a * dx.segment<3>(3 * n);
-      start = std::chrono::steady_clock::now();
+      start = Stopwatch();
       trial_energy = problem_.evaluate(trial, lambda, &Rfull, false);
-      report.assembly_seconds += seconds_since(start);
+      report.assembly_seconds += start.seconds();
       if (!std::isfinite(trial_energy)) return false;
       trial_R = K.restrict(Rfull);
       s = trial_R.dot(dx_free);
