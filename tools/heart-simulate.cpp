@@ -50,14 +50,10 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
   options.plain_p1 = a.plain_p1;
   if (a.every < 1) fail_input("--every must be at least 1");
   std::vector<io::SeriesEntry> frames;
-  std::filesystem::path series_dir;
   TetMesh frame = mesh;
   auto write_frame = [&](int step, double t, const Points& x) {
     if (a.series.empty() || step % a.every != 0) return;
-    DataArray u{3, false, {}};
-    for (Eigen::Index n = 0; n < mesh.points.cols(); ++n)
-      for (int k = 0; k < 3; ++k) u.values.push_back((x(k, n) - mesh.points(k, n)) / units::mm);
-    frame.point_data["displacement_mm"] = std::move(u);
+    frame.point_data["displacement_mm"] = displacement_mm(mesh.points, x);
     const std::filesystem::path pvd(a.series);
     const auto name = pvd.parent_path() / fmt::format("{}_{:05d}.vtu", pvd.stem().string(), step);
     io::write_tet_mesh(out.add(name), frame);
@@ -184,12 +180,8 @@ int main(int argc, char** argv) {
     const SurfaceMesh surfaces = io::read_surface(surfaces_path);
     std::optional<Points> initial;
     if (!initial_path.empty()) {
-      const TetMesh d = io::read_tet_mesh(initial_path);
-      const auto& u = require_array(d.point_data, "displacement_mm", 3,
-                                    static_cast<std::size_t>(mesh.points.cols()), initial_path);
-      initial = mesh.points;
-      for (Eigen::Index n = 0; n < mesh.points.cols(); ++n)
-        for (int k = 0; k < 3; ++k) (*initial)(k, n) += u.values[3 * n + k] * units::mm;
+      initial =
+          displaced_points(mesh.points, io::read_tet_mesh(initial_path).point_data, initial_path);
     }
     const Stopwatch start;
     const mech::StaticResult r =
@@ -203,10 +195,7 @@ int main(int argc, char** argv) {
     cli::OutputFiles out;
     io::write_csv(out.add(output), r.path);
     if (!deformed.empty()) {
-      DataArray u{3, false, {}};
-      for (Eigen::Index n = 0; n < mesh.points.cols(); ++n)
-        for (int k = 0; k < 3; ++k) u.values.push_back((r.x(k, n) - mesh.points(k, n)) / units::mm);
-      mesh.point_data["displacement_mm"] = std::move(u);
+      mesh.point_data["displacement_mm"] = displacement_mm(mesh.points, r.x);
       io::write_tet_mesh(out.add(deformed), mesh);
     }
     if (!summary.empty()) {

@@ -44,6 +44,16 @@ TEST(HeartSimulate, StaticBeamWritesTheLoadPathAndRefusesBadInput) {
   EXPECT_NEAR(p.back(), 0.001, 1e-12);
   for (std::size_t i = 1; i < z.size(); ++i) EXPECT_GT(z[i], z[i - 1]);  // the tip rises
   EXPECT_TRUE(fs::exists(d / "def.vtu"));
+  // --initial reads the displacement back: continued at the same load, no iteration is due.
+  std::ofstream(d / "again.yaml") << std::string(kBeam).replace(std::string(kBeam).find("steps: 4"),
+                                                                8, "steps: 1");
+  r = test::run_tool("heart-simulate",
+                     fmt::format("-q --static {0}/again.yaml {1} -o {0}/again.csv "
+                                 "--initial {0}/def.vtu",
+                                 d.string(), mesh));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(io::read_csv(d / "again.csv").numbers("iterations").back(), 0);
+  EXPECT_NEAR(io::read_csv(d / "again.csv").numbers("tip_z_mm").back(), z.back(), 1e-9);
   // Refusals: exit 2, no output.
   std::ofstream(d / "bad.yaml") << std::string(kBeam) + "bogus: 1\n";
   r = test::run_tool("heart-simulate",

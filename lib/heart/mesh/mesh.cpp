@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "heart/core/error.h"
+#include "heart/core/units.h"
 
 namespace heart {
 
@@ -13,6 +14,24 @@ std::vector<int> unique_nodes(const std::vector<Triangle>& triangles) {
   std::sort(v.begin(), v.end());
   v.erase(std::unique(v.begin(), v.end()), v.end());
   return v;
+}
+
+DataArray displacement_mm(const Points& reference, const Points& x) {
+  DataArray u{3, false, {}};
+  u.values.reserve(static_cast<std::size_t>(x.size()));
+  for (Eigen::Index n = 0; n < x.cols(); ++n)
+    for (int k = 0; k < 3; ++k) u.values.push_back((x(k, n) - reference(k, n)) / units::mm);
+  return u;
+}
+
+Points displaced_points(const Points& reference, const ArrayMap& point_data,
+                        const std::string& source) {
+  const auto& u = require_array(point_data, "displacement_mm", 3,
+                                static_cast<std::size_t>(reference.cols()), source);
+  Points x = reference;
+  for (Eigen::Index n = 0; n < x.cols(); ++n)
+    for (int k = 0; k < 3; ++k) x(k, n) += u.values[3 * n + k] * units::mm;
+  return x;
 }
 
 std::vector<Triangle> tagged_mesh_triangles(const SurfaceMesh& s, int tag, Eigen::Index mesh_points,

@@ -44,6 +44,14 @@ std::vector<int> unique_nodes(const std::vector<Triangle>& triangles);
 const DataArray& require_array(const ArrayMap& arrays, const std::string& name, int components,
                                std::size_t tuples, const std::string& source);
 
+// The point array displacement_mm (in mm, the files' unit) of the positions x (m) from the
+// reference positions, as the deformed meshes of heart-simulate carry it; and back: the
+// positions a mesh file's displacement_mm gives (InputError naming `source` if the array is
+// missing or does not fit the reference).
+DataArray displacement_mm(const Points& reference, const Points& x);
+Points displaced_points(const Points& reference, const ArrayMap& point_data,
+                        const std::string& source);
+
 // The triangles of a surfaces.vtp with cell tag `tag`, in the volume mesh's numbering (through
 // the point array mesh_point_id); empty if none has the tag. InputError naming `source` for a
 // missing array or an id that is not one of the mesh's `mesh_points` points.
