@@ -181,4 +181,10 @@ TEST(Bcs, StarlingFactorAndControl) {
   const BcsControl u = bcs_control({.k_atp = 10, .k_rs = 20}, 0.0, 0.01, 0.005, 0.3);
   EXPECT_DOUBLE_EQ(u.u_plus, 5);
   EXPECT_DOUBLE_EQ(u.u_abs, 15);
+  // Periodic: the same half step one beat later, and a long action potential of the beat
+  // before still on.
+  const BcsControl next = bcs_control({.k_atp = 10, .k_rs = 20}, 0.93, 0.94, 0.005, 0.3, 0.93);
+  EXPECT_NEAR(next.u_plus, 5, 1e-9);
+  const BcsControl late = bcs_control({.k_atp = 10, .k_rs = 20}, 0.95, 0.96, 0.5, 1.2, 0.93);
+  EXPECT_NEAR(late.u_plus, 10, 1e-9);
 }

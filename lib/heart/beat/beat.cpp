@@ -36,16 +36,8 @@ class BcsField final : public mech::FibreStress {
   void begin_step(double t0, double dt, const std::vector<double>& td,
                   const std::vector<double>& tr, double period) {
     dt_ = dt;
-    const double k = std::floor(t0 / period);
-    for (std::size_t c = 0; c < u_.size(); ++c) {
-      // The action potentials of this beat and of the one before (a long one may overlap).
-      const mech::BcsControl a =
-          mech::bcs_control(p_, t0, t0 + dt, td[c] + k * period, tr[c] + k * period);
-      const mech::BcsControl b =
-          mech::bcs_control(p_, t0, t0 + dt, td[c] + (k - 1) * period, tr[c] + (k - 1) * period);
-      const double on = std::min(1.0, (a.u_plus + b.u_plus) / p_.k_atp);
-      u_[c] = {p_.k_atp * on, p_.k_atp * on + p_.k_rs * (1 - on)};
-    }
+    for (std::size_t c = 0; c < u_.size(); ++c)
+      u_[c] = mech::bcs_control(p_, t0, t0 + dt, td[c], tr[c], period);
   }
   void end_step(const std::vector<double>& e1d) {
     for (std::size_t c = 0; c < state_.size(); ++c)
@@ -75,19 +67,24 @@ struct NodeAreas {
   std::vector<Eigen::Vector3d> normal;
 };
 
-NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& tris) {
-  // Orient each triangle as the mesh boundary does (normals out of the myocardium).
-  std::map<std::array<int, 3>, Triangle> outward;
-  for (const auto& f : boundary_faces(mesh)) {
-    std::array<int, 3> key = {f.tri[0], f.tri[1], f.tri[2]};
-    std::sort(key.begin(), key.end());
-    outward[key] = f.tri;
-  }
+// The mesh's boundary triangles as oriented out of the myocardium, by their sorted nodes.
+using Outward = std::map<Triangle, Triangle>;
+Triangle sorted(Triangle t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+Outward outward_faces(const TetMesh& mesh) {
+  Outward outward;
+  for (const auto& f : boundary_faces(mesh)) outward[sorted(f.tri)] = f.tri;
+  return outward;
+}
+
+NodeAreas node_areas(const TetMesh& mesh, const Outward& outward,
+                     const std::vector<Triangle>& tris) {
   std::map<int, std::pair<double, Eigen::Vector3d>> acc;
   for (const auto& t : tris) {
-    std::array<int, 3> key = {t[0], t[1], t[2]};
-    std::sort(key.begin(), key.end());
-    auto it = outward.find(key);
+    // Oriented as the mesh boundary is (the surfaces file's winding may differ).
+    auto it = outward.find(sorted(t));
     const Triangle& o = it == outward.end() ? t : it->second;
     const Eigen::Vector3d a = 0.5 * (mesh.points.col(o[1]) - mesh.points.col(o[0]))
                                         .cross(mesh.points.col(o[2]) - mesh.points.col(o[0]));
@@ -278,16 +275,17 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   mech::Constraints cons;
   cons.fixed.assign(3 * nn, 0);
   const auto base = tagged_mesh_triangles(surfaces, 4, nn, surf_source);
+  const Outward outward = outward_faces(mesh);
   if (params.boundary.k_base > 0) {
     if (base.empty()) fail_input("{}: no base (tag 4) for the base springs", surf_source);
-    const NodeAreas a = node_areas(mesh, base);
+    const NodeAreas a = node_areas(mesh, outward, base);
     cons.springs.nodes = a.nodes;
     for (double A : a.area) cons.springs.stiffness.push_back(params.boundary.k_base * A);
   }
   if (params.boundary.pericardium_stiffness > 0) {
     const auto epi = tagged_mesh_triangles(surfaces, 3, nn, surf_source);
     if (epi.empty()) fail_input("{}: no epicardium (tag 3) for the pericardium", surf_source);
-    const NodeAreas a = node_areas(mesh, epi);
+    const NodeAreas a = node_areas(mesh, outward, epi);
     cons.contact.nodes = a.nodes;
     cons.contact.normals = a.normal;
     cons.contact.gap.assign(a.nodes.size(), params.boundary.pericardium_offset);

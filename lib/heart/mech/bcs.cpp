@@ -7,9 +7,20 @@
 
 namespace heart::mech {
 
-BcsControl bcs_control(const BcsParameters& p, double t0, double t1, double td, double tr) {
-  const double on = std::max(0.0, std::min(t1, tr) - std::max(t0, td));
-  const double f = t1 > t0 ? on / (t1 - t0) : (t0 >= td && t0 <= tr ? 1.0 : 0.0);
+BcsControl bcs_control(const BcsParameters& p, double t0, double t1, double td, double tr,
+                       double period) {
+  auto overlap = [&](double shift) {
+    return std::max(0.0, std::min(t1, tr + shift) - std::max(t0, td + shift));
+  };
+  double f = 0;
+  if (!(t1 > t0)) {
+    f = t0 >= td && t0 <= tr ? 1.0 : 0.0;
+  } else if (period > 0) {
+    const double k = std::floor(t0 / period);
+    f = std::min(1.0, (overlap(k * period) + overlap((k - 1) * period)) / (t1 - t0));
+  } else {
+    f = overlap(0) / (t1 - t0);
+  }
   return {p.k_atp * f, p.k_atp * f + p.k_rs * (1 - f)};
 }
 

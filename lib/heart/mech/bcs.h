@@ -47,12 +47,15 @@ struct BcsState {
   double e_c = 0, tau_c = 0, k_c = 0;
 };
 
-// The control of eq. 3 averaged over [t0, t1] for an element depolarised over [td, tr].
+// The control of eq. 3 averaged over [t0, t1] for an element depolarised over [td, tr], and,
+// with a period > 0, over the same window in every beat (a long action potential of the beat
+// before may still be on).
 struct BcsControl {
   double u_plus = 0;  // mean |u|+ (1/s)
   double u_abs = 0;   // mean |u| (1/s)
 };
-BcsControl bcs_control(const BcsParameters& p, double t0, double t1, double td, double tr);
+BcsControl bcs_control(const BcsParameters& p, double t0, double t1, double td, double tr,
+                       double period = 0);
 
 // n0 and dn0/de_c.
 double starling(const BcsParameters& p, double e_c, double* derivative = nullptr);

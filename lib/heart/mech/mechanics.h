@@ -134,7 +134,6 @@ class Mechanics {
   // The energy is exact (no active fibre stress law without one): the line search may use it.
   bool conservative() const { return symmetric() && solid_.conservative(); }
   const Solid& solid() const { return solid_; }
-  const std::vector<CavityLoad>& cavities() const { return cavities_; }
 
  private:
   const Solid& solid_;

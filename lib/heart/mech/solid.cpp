@@ -98,6 +98,10 @@ void Solid::set_active_tension(std::vector<double> Ta) {
   active_ = std::move(Ta);
 }
 
+Eigen::Matrix3d Solid::deformation_gradient(const Points& x, std::size_t c) const {
+  return cell_positions(x, mesh_.tets[c]) * grad_[c];
+}
+
 void Solid::set_fibre_stress(const FibreStress* law) {
   if (law && frames_.size() != mesh_.tets.size())
     fail_input("an active fibre stress needs the cell fibres");
@@ -110,7 +114,7 @@ void Solid::set_viscosity(double eta, double dt, const Points& x_n) {
   if (viscosity_ == 0) return;
   strain_n_.resize(mesh_.tets.size());
   for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
-    const Eigen::Matrix3d F = cell_positions(x_n, mesh_.tets[c]) * grad_[c];
+    const Eigen::Matrix3d F = deformation_gradient(x_n, c);
     strain_n_[c] = to_voigt(0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity()));
   }
 }
@@ -119,17 +123,10 @@ std::vector<double> Solid::fibre_strains(const Points& x) const {
   if (frames_.size() != mesh_.tets.size()) fail_input("fibre strains need the cell fibres");
   std::vector<double> e(mesh_.tets.size());
   for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
-    const Eigen::Matrix3d F = cell_positions(x, mesh_.tets[c]) * grad_[c];
-    const Eigen::Vector3d f = F * frames_[c].row(0).transpose();
+    const Eigen::Vector3d f = deformation_gradient(x, c) * frames_[c].row(0).transpose();
     e[c] = 0.5 * (f.squaredNorm() - 1);
   }
   return e;
-}
-
-double Solid::reference_volume() const {
-  double v = 0;
-  for (double V : volume_) v += V;
-  return v;
 }
 
 void Solid::add_pattern(BlockPattern& pattern) const {
@@ -177,8 +174,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
   parallel_for(nc, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
       if (invalid.load(std::memory_order_relaxed)) return;
-      const auto X = cell_positions(x, mesh_.tets[c]);
-      const Eigen::Matrix3d F = X * grad_[c];
+      const Eigen::Matrix3d F = deformation_gradient(x, c);
       const double J = F.determinant();
       if (!(J > 0)) {
         invalid = true;

@@ -75,7 +75,6 @@ class Solid {
   void set_viscosity(double eta, double dt, const Points& x_n);
   // e_1D per cell at x.
   std::vector<double> fibre_strains(const Points& x) const;
-  double reference_volume() const;
 
  private:
   const TetMesh& mesh_;
@@ -100,6 +99,7 @@ class Solid {
   mutable std::vector<Eigen::Matrix<double, 12, 1>> cell_force_;
   mutable std::vector<Eigen::Matrix<double, 12, 12>> cell_tangent_;
   void cache_blocks(const BlockMatrix& K) const;
+  Eigen::Matrix3d deformation_gradient(const Points& x, std::size_t cell) const;
 };
 
 }  // namespace heart::mech
