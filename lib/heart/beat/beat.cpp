@@ -236,6 +236,29 @@ struct Coupled {
 
 }  // namespace
 
+std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s) {
+  std::vector<std::pair<std::string, double>> rows;
+  const char* names[2] = {"LV", "RV"};
+  for (int v = 0; v < s.ventricles; ++v) {
+    const std::string n = names[v];
+    rows.insert(rows.end(), {{"EDV_" + n + "_mL", s.EDV[v] / units::mL},
+                             {"ESV_" + n + "_mL", s.ESV[v] / units::mL},
+                             {"EF_" + n, s.EF[v]},
+                             {"peak_P_" + n + "_kPa", s.peak_P[v] / units::kPa},
+                             {"stroke_work_" + n + "_J", s.stroke_work[v]},
+                             {"power_" + n + "_W", s.power[v]},
+                             {"volume_return_" + n, s.volume_return[v]}});
+  }
+  rows.insert(rows.end(), {{"beat_change", s.beat_change},
+                           {"steps", double(s.steps)},
+                           {"step_newton_iterations", double(s.step_iterations)},
+                           {"max_final_residual_N", s.max_final_residual}});
+  const auto solver_rows = s.solver.rows();
+  rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
+  rows.push_back({"total_s", s.seconds});
+  return rows;
+}
+
 BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
                          const BeatParameters& params, const BeatOptions& options,
                          const std::string& source) {

@@ -24,6 +24,7 @@
 // starts at rest (null velocity) in isovolumetric contraction.
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "heart/beat/beat_parameters.h"
@@ -61,6 +62,9 @@ struct BeatSummary {
   double seconds = 0;
   std::vector<std::string> events;  // valve events, "t_s ventricle phase"
 };
+
+// The summary as quantity,value rows in the files' units (heart-simulate --summary).
+std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s);
 
 struct BeatResult {
   io::Table curves;  // the curves.csv columns
