@@ -4,7 +4,8 @@
 # activation from both endocardia as the pipeline makes them. Prints per mesh: wall time and
 # peak memory (/usr/bin/time), Newton iterations per step, factorisations, CG iterations on
 # reused factors, the largest final residual, time in assembly and in linear solves, and the
-# beat's physiology (EF, peak pressures, stroke volumes, LV power), so that its convergence
+# beat's physiology (EF, peak pressures, stroke volumes, LV power) and its energy imbalance (in %
+# of the active work: backward Euler's own dissipation), so that its convergence
 # under refinement shows. Usage: bench/beat.sh [TARGET...]   (build first)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -27,10 +28,11 @@ for target in "${targets[@]}"; do
     --surfaces "$work/surfaces.vtp" -o "$work/curves.csv" --summary "$work/beat.csv"
   read -r wall kb < "$work/time"
   g() { awk -F, -v k="$1" '$1==k{print $2}' "$work/beat.csv"; }
-  printf '%6d %7.1f %7d %6.2f %6d %6d %9.2e %7.1f %7.1f | %5.1f%% %5.1f%% %7.2f %7.2f %7.1f %7.1f %6.2f\n' \
+  printf '%6d %7.1f %7d %6.2f %6d %6d %9.2e %7.1f %7.1f | %5.1f%% %5.1f%% %7.2f %7.2f %7.1f %7.1f %6.2f %5.2f\n' \
     "$(g tetrahedra)" "$wall" $((kb / 1024)) "$(awk "BEGIN{print $(g step_newton_iterations)/$(g steps)}")" \
     "$(g factorisations)" "$(g cg_iterations)" "$(g max_final_residual_N)" "$(g assembly_s)" \
     "$(g linear_solve_s)" "$(awk "BEGIN{print 100*$(g EF_LV)}")" "$(awk "BEGIN{print 100*$(g EF_RV)}")" \
     "$(g peak_P_LV_kPa)" "$(g peak_P_RV_kPa)" "$(awk "BEGIN{print $(g EDV_LV_mL)-$(g ESV_LV_mL)}")" \
-    "$(awk "BEGIN{print $(g EDV_RV_mL)-$(g ESV_RV_mL)}")" "$(g power_LV_W)"
+    "$(awk "BEGIN{print $(g EDV_RV_mL)-$(g ESV_RV_mL)}")" "$(g power_LV_W)" \
+    "$(awk "BEGIN{x=$(g energy_imbalance_J)/$(g energy_active_work_J); print 100*(x<0?-x:x)}")"
 done

@@ -155,3 +155,29 @@ TEST(Beat, PassiveFillingReachesTheStaticSolution) {
   std::printf("static against the beat: %.3g mm of %.3g mm\n", diff * 1e3, disp * 1e3);
   EXPECT_LT(diff, 0.01 * disp);
 }
+
+TEST(Beat, EnergyBalanceClosesAtFirstOrderInTheTimeStep) {
+  // Over a beat: the work of the cavity pressure and of the active stress against the change
+  // of the stored, kinetic and boundary energies and the viscous dissipation. What backward
+  // Euler dissipates on its own is the imbalance, which must vanish at first order in dt.
+  double imbalance[3];
+  for (int k = 0; k < 3; ++k) {
+    const beat::EnergyBalance e = ellipsoid().run(10 << k).summary.energy;
+    std::printf(
+        "dt = T/%d: pressure %.4e, active %.4e, stored %.4e, kinetic %.3e, boundary %.3e, "
+        "viscous %.4e, imbalance %.3e J\n",
+        40 << k, e.pressure_work, e.active_work, e.stored_change, e.kinetic_change,
+        e.boundary_change, e.viscous_dissipation, e.imbalance());
+    // Every term has its physical sign: the active stress works on the tissue, the loop's
+    // pressure work is the (negative) stroke work, and the viscosity dissipates.
+    EXPECT_GT(e.active_work, 0);
+    EXPECT_LT(e.pressure_work, 0);
+    EXPECT_GT(e.viscous_dissipation, 0);
+    imbalance[k] = std::abs(e.imbalance()) / e.active_work;
+  }
+  // Measured: 1.7%, 0.47% and 0.13% of the active work. Stated: under 1% from T/80 on, and
+  // at least first order.
+  EXPECT_LT(imbalance[1], 0.01);
+  EXPECT_GT(imbalance[0] / imbalance[1], 2.0);
+  EXPECT_GT(imbalance[1] / imbalance[2], 2.0);
+}

@@ -229,3 +229,22 @@ TEST(Solid, LowRankTermsAreSolvedExactly) {
     }
   }
 }
+
+TEST(Solid, StoredEnergyAndViscousDissipationSplitTheEnergy) {
+  // The energy balance's terms: with no viscosity and no active tension, the stored energy is
+  // the solid's energy; with viscosity, the energy adds the viscous potential, half the
+  // step's dissipation eta/dt |E - E_n|^2.
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m),
+              {VolumeTreatment::nodal, 1e6, 0.01});
+  const Points x = perturbed(m.points, 2e-4, 13);
+  const double E = solid.evaluate(x, nullptr, nullptr);
+  EXPECT_NEAR(solid.stored_energy(x), E, 1e-12 * E);
+  EXPECT_EQ(solid.viscous_dissipation(x), 0.0);
+  solid.set_viscosity(200, 5e-3, perturbed(m.points, 1e-4, 11));
+  const double D = solid.viscous_dissipation(x);
+  EXPECT_GT(D, 0);
+  EXPECT_NEAR(solid.evaluate(x, nullptr, nullptr), E + D / 2, 1e-12 * (E + D));
+  EXPECT_NEAR(solid.stored_energy(x), E, 1e-12 * E);
+}

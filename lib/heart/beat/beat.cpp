@@ -43,6 +43,13 @@ class BcsField final : public mech::FibreStress {
     for (std::size_t c = 0; c < state_.size(); ++c)
       state_[c] = mech::bcs_step(p_, state_[c], u_[c], dt_, e1d[c]).state;
   }
+  // The end-of-step fibre stress per cell at the fibre strains e1 (before end_step).
+  std::vector<double> stresses(const std::vector<double>& e1) const {
+    std::vector<double> sigma(state_.size());
+    for (std::size_t c = 0; c < state_.size(); ++c)
+      sigma[c] = mech::bcs_step(p_, state_[c], u_[c], dt_, e1[c]).sigma;
+    return sigma;
+  }
   void relax(const std::vector<double>& e1d) {
     for (std::size_t c = 0; c < state_.size(); ++c) state_[c] = {e1d[c], 0, 0};
   }
@@ -253,6 +260,14 @@ std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s) {
                            {"steps", double(s.steps)},
                            {"step_newton_iterations", double(s.step_iterations)},
                            {"max_final_residual_N", s.max_final_residual}});
+  const EnergyBalance& e = s.energy;
+  rows.insert(rows.end(), {{"energy_pressure_work_J", e.pressure_work},
+                           {"energy_active_work_J", e.active_work},
+                           {"energy_stored_change_J", e.stored_change},
+                           {"energy_kinetic_change_J", e.kinetic_change},
+                           {"energy_boundary_change_J", e.boundary_change},
+                           {"energy_viscous_dissipation_J", e.viscous_dissipation},
+                           {"energy_imbalance_J", e.imbalance()}});
   const auto solver_rows = s.solver.rows();
   rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
   rows.push_back({"total_s", s.seconds});
@@ -388,7 +403,10 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
     double EDV[2], ESV[2], peak[2], work[2];
   };
   std::vector<BeatFigures> beats;
+  std::vector<double> e1d = solid.fibre_strains(x), sigma(nc, 0.0);  // relaxed: no stress
+  double stored = solid.stored_energy(x), boundary = mech.boundary_energy(x);
   auto start_beat = [&]() {
+    sum.energy = {};
     BeatFigures b{};
     for (int v = 0; v < nv; ++v) b.EDV[v] = b.ESV[v] = V[v], b.peak[v] = P[v], b.work[v] = 0;
     beats.push_back(b);
@@ -451,11 +469,30 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
       }
       BeatFigures& b = beats.back();
       b.work[v] += 0.5 * (P[v] + Pn) * (V[v] - V1);  // -(integral of P dV) over the loop
+      sum.energy.pressure_work += 0.5 * (P[v] + Pn) * (V1 - V[v]);
       V[v] = V1;
       b.ESV[v] = std::min(b.ESV[v], V1);
       b.peak[v] = std::max(b.peak[v], P[v]);
     }
-    bcs.end_step(solid.fibre_strains(x_next));
+    // The energy balance of the step.
+    {
+      const std::vector<double> e1 = solid.fibre_strains(x_next), sigma1 = bcs.stresses(e1);
+      const Points v1 = (x_next - x) / dt;
+      EnergyBalance& E = sum.energy;
+      for (std::size_t c = 0; c < nc; ++c)
+        E.active_work -= solid.cell_volumes()[c] * 0.5 * (sigma[c] + sigma1[c]) * (e1[c] - e1d[c]);
+      sigma = sigma1;
+      E.viscous_dissipation += solid.viscous_dissipation(x_next);
+      const double stored1 = solid.stored_energy(x_next), boundary1 = mech.boundary_energy(x_next);
+      E.stored_change += stored1 - stored;
+      E.boundary_change += boundary1 - boundary;
+      for (Eigen::Index n = 0; n < nn; ++n)
+        E.kinetic_change += 0.5 * mass[n] * (v1.col(n).squaredNorm() - v_n.col(n).squaredNorm());
+      stored = stored1;
+      boundary = boundary1;
+      bcs.end_step(e1);
+      e1d = e1;
+    }
     v_n = (x_next - x) / dt;
     x = std::move(x_next);
     add_row(t1, out);

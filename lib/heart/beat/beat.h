@@ -45,6 +45,21 @@ struct BeatOptions {
   std::function<void(int step, double t, const Points& x)> on_step;
 };
 
+// The energy balance over a beat (J): the work of the cavity pressures on the wall and of the
+// active fibre stress on the tissue (trapezoidal sums of P dV and -V_e sigma de_1D) against the
+// change of the stored elastic, kinetic and boundary (springs, pericardium) energies and the
+// matrix viscosity's dissipation. The exact solution closes it; backward Euler leaves an
+// imbalance of first order in dt (its own numerical dissipation).
+struct EnergyBalance {
+  double pressure_work = 0, active_work = 0;
+  double stored_change = 0, kinetic_change = 0, boundary_change = 0;
+  double viscous_dissipation = 0;
+  double imbalance() const {
+    return pressure_work + active_work - stored_change - kinetic_change - boundary_change -
+           viscous_dissipation;
+  }
+};
+
 struct BeatSummary {
   // Per ventricle (0 LV, 1 RV), over the last beat.
   double EDV[2] = {0, 0}, ESV[2] = {0, 0}, EF[2] = {0, 0};  // m^3, m^3, 1
@@ -61,6 +76,7 @@ struct BeatSummary {
   double max_final_residual = 0;       // N
   double seconds = 0;
   std::vector<std::string> events;  // valve events, "t_s ventricle phase"
+  EnergyBalance energy;              // over the last beat
 };
 
 // The summary as quantity,value rows in the files' units (heart-simulate --summary).

@@ -96,24 +96,7 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
       }
     }
   }
-  const auto& s = constraints_.springs;
-  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
-    const int n = s.nodes[i];
-    const Eigen::Vector3d d = x.col(n) - solid_.mesh().points.col(n);
-    energy += 0.5 * s.stiffness[i] * d.squaredNorm();
-    if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
-    if (tangent) K_.add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
-  }
-  const auto& contact = constraints_.contact;
-  for (std::size_t i = 0; i < contact.nodes.size(); ++i) {
-    const int n = contact.nodes[i];
-    const Eigen::Vector3d& nv = contact.normals[i];
-    const double d = (x.col(n) - solid_.mesh().points.col(n)).dot(nv) - contact.gap[i];
-    if (d <= 0) continue;
-    energy += 0.5 * contact.stiffness[i] * d * d;
-    if (R) R->segment<3>(3 * n) += contact.stiffness[i] * d * nv;
-    if (tangent) K_.add(n, n, contact.stiffness[i] * nv * nv.transpose());
-  }
+  energy += boundary_terms(x, R, tangent ? &K_ : nullptr);
   if (inertia_) {
     const Inertia& in = *inertia_;
     const double a = 1 / (in.dt * in.dt), b = in.alpha / in.dt;
@@ -124,6 +107,29 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
       if (R) R->segment<3>(3 * n) += in.mass[n] * (a * e + b * d);
       if (tangent) K_.add(n, n, in.mass[n] * (a + b) * Eigen::Matrix3d::Identity());
     }
+  }
+  return energy;
+}
+
+double Mechanics::boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatrix* K) const {
+  double energy = 0;
+  const auto& s = constraints_.springs;
+  for (std::size_t i = 0; i < s.nodes.size(); ++i) {
+    const int n = s.nodes[i];
+    const Eigen::Vector3d d = x.col(n) - solid_.mesh().points.col(n);
+    energy += 0.5 * s.stiffness[i] * d.squaredNorm();
+    if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
+    if (K) K->add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
+  }
+  const auto& contact = constraints_.contact;
+  for (std::size_t i = 0; i < contact.nodes.size(); ++i) {
+    const int n = contact.nodes[i];
+    const Eigen::Vector3d& nv = contact.normals[i];
+    const double d = (x.col(n) - solid_.mesh().points.col(n)).dot(nv) - contact.gap[i];
+    if (d <= 0) continue;
+    energy += 0.5 * contact.stiffness[i] * d * d;
+    if (R) R->segment<3>(3 * n) += contact.stiffness[i] * d * nv;
+    if (K) K->add(n, n, contact.stiffness[i] * nv * nv.transpose());
   }
   return energy;
 }

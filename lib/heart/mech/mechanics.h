@@ -134,8 +134,11 @@ class Mechanics {
   // The energy is exact (no active fibre stress law without one): the line search may use it.
   bool conservative() const { return symmetric() && solid_.conservative(); }
   const Solid& solid() const { return solid_; }
+  // The energy stored in the springs and the contact penalty at x.
+  double boundary_energy(const Points& x) const { return boundary_terms(x, nullptr, nullptr); }
 
  private:
+  double boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatrix* K) const;
   const Solid& solid_;
   Constraints constraints_;
   std::vector<CavityLoad> cavities_;

@@ -129,6 +129,40 @@ std::vector<double> Solid::fibre_strains(const Points& x) const {
   return e;
 }
 
+double Solid::stored_energy(const Points& x) const {
+  const bool nodal = options_.volume == VolumeTreatment::nodal;
+  const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
+  const Volumetric vol{options_.bulk_modulus};
+  static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
+  std::vector<double> vn(nodal ? nodes() : 0, 0.0);
+  double energy = 0;
+  for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
+    const Eigen::Matrix3d F = deformation_gradient(x, c);
+    const double J = F.determinant();
+    if (!(J > 0)) return kInf;
+    Sym6 S;
+    const double W = isochoric_response(*law_, F.transpose() * F,
+                                        frames_.empty() ? kNoFrame : frames_[c], &S, nullptr);
+    energy += volume_[c] * (W + ew * vol.U(J));
+    if (nodal)
+      for (int a : mesh_.tets[c]) vn[a] += J * volume_[c] / 4;
+  }
+  for (std::size_t n = 0; n < vn.size(); ++n)
+    energy += nw * node_volume_[n] * vol.U(vn[n] / node_volume_[n]);
+  return energy;
+}
+
+double Solid::viscous_dissipation(const Points& x) const {
+  if (viscosity_ == 0) return 0;
+  double d = 0;
+  for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
+    const Eigen::Matrix3d F = deformation_gradient(x, c);
+    const Sym6 dE = to_voigt(0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity())) - strain_n_[c];
+    d += volume_[c] * viscosity_ * dE.dot(voigt_weights().cwiseProduct(dE));
+  }
+  return d;
+}
+
 void Solid::add_pattern(BlockPattern& pattern) const {
   for (const auto& t : mesh_.tets) pattern.couple_all(t.data(), 4);
   if (options_.volume == VolumeTreatment::nodal)

@@ -75,6 +75,12 @@ class Solid {
   void set_viscosity(double eta, double dt, const Points& x_n);
   // e_1D per cell at x.
   std::vector<double> fibre_strains(const Points& x) const;
+  // For energy balances: the stored (passive, volumetric) energy at x, without the viscous
+  // potential and the active tension; and the Kelvin-Voigt dissipation of the current step at
+  // x, sum_e V_e eta/dt |E - E_n|^2 (0 without viscosity).
+  double stored_energy(const Points& x) const;
+  double viscous_dissipation(const Points& x) const;
+  const std::vector<double>& cell_volumes() const { return volume_; }  // V_e, m^3
 
  private:
   const TetMesh& mesh_;
