@@ -14,8 +14,8 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 "$bin/heart-phantom" -q -o "$work/phantom.mha"
 printf 'region,t_ms\nlv,0\nrv,0\n' > "$work/onsets.csv"
-printf '%6s %7s %7s %6s %6s %6s %9s %7s %7s | %6s %6s %7s %7s %7s %7s %6s\n' tets wall_s peak_MB \
-  newton factor cg max_res_N assem_s solve_s EF_LV EF_RV P_LV_kPa P_RV_kPa SV_LV SV_RV W_LV
+printf '%6s %7s %7s %6s %6s %6s %9s %7s %7s | %6s %6s %7s %7s %7s %7s %6s %5s\n' tets wall_s peak_MB \
+  newton factor cg max_res_N assem_s solve_s EF_LV EF_RV P_LV_kPa P_RV_kPa SV_LV SV_RV W_LV imb_%
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(20000 40000 80000)
 for target in "${targets[@]}"; do

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "heart/io/csv.h"
+#include "heart/io/vtk_files.h"
 #include "support/test_support.h"
 
 using namespace heart;
@@ -126,6 +127,44 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
   refuse(fmt::format("{1} --params {0}/kick.yaml", ds, mesh), "atrium");
   refuse(fmt::format("{1} --params {0}/nothere.yaml", ds, mesh), "nothere.yaml");
   refuse(fmt::format("--mesh {0}/a.vtu", ds), "--surfaces");
+  // A mesh with an inverted cell: refused before anything runs.
+  TetMesh bad = io::read_tet_mesh(d / "a.vtu");
+  std::swap(bad.tets[7][0], bad.tets[7][1]);
+  io::write_tet_mesh(d / "inverted.vtu", bad);
+  refuse(fmt::format("--mesh {0}/inverted.vtu --surfaces {0}/s.vtp", ds), "cell 7 is inverted");
+}
+
+TEST(HeartSimulate, AnElementInvertedDuringTheBeatStopsItWithTheTimeAndTheCell) {
+  // A brutal contraction (the paper's stress scale, sigma0 = 100 MPa reached in a
+  // millisecond, no viscosity) turns elements inside out in the first step: exit 1, a
+  // message with the time, the step, the inverted cell and the residual history, no output.
+  const fs::path d = test::temp_dir();
+  const std::string ds = d.string();
+  auto r = test::run_tool("heart-phantom", fmt::format("-q --land-ellipsoid --resolution 1 -o "
+                                                       "{0}/e.vtu --surfaces {0}/s.vtp",
+                                                       ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(d / "on.csv") << "region,t_ms\nlv,0\n";
+  r = test::run_tool("heart-activate", fmt::format("-q {0}/e.vtu --onsets {0}/on.csv --surfaces "
+                                                   "{0}/s.vtp --period 0.93 -o {0}/a.vtu",
+                                                   ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(d / "brutal.yaml") << R"(beat: {frames: 10}
+active: {stress_scale: 1, sigma0: 100 MPa, k0: 0 MPa, E_s: 1000 MPa, mu: 0 MPa.s, k_ATP: 1000 1/s}
+passive: {viscosity: 0 kPa.s}
+lv: {P_ar0: 6 kPa, P_ve: 1 kPa, R_p: 3000 MPa.m^-3.s, Z_c: 100 MPa.m^-3.s}
+valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_ar: 20 mL/s/kPa}
+)";
+  r = test::run_tool("heart-simulate",
+                     fmt::format("-q --mesh {0}/a.vtu --surfaces {0}/s.vtp --params "
+                                 "{0}/brutal.yaml -o {0}/curves.csv --summary {0}/sum.csv",
+                                 ds));
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  for (const char* part : {"the beat stopped at t = 0.0232 s (step 1 of 40)",
+                           "inverted an element (first cell", "residual (mL) per iteration:"})
+    EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
+  EXPECT_FALSE(fs::exists(d / "curves.csv"));
+  EXPECT_FALSE(fs::exists(d / "sum.csv"));
 }
 
 TEST(HeartSimulate, PhantomBeatIsPhysiological) {

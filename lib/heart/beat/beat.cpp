@@ -172,6 +172,18 @@ struct Coupled {
     mech::NewtonReport rep;
     std::string history;
     Residual res, trial;
+    // Trial states that inverted an element, and the first such cell: the usual reason a step
+    // fails, said in the message.
+    int inversions = 0, first_cell = -1;
+    auto inverted_note = [&]() -> std::string {
+      if (inversions == 0) return "";
+      const TetMesh& m = mech.solid().mesh();
+      Eigen::Vector3d c = Eigen::Vector3d::Zero();
+      for (int a : m.tets[first_cell]) c += m.points.col(a) / (4 * units::mm);
+      return fmt::format("; {} trial states inverted an element (first cell {} at ({:.1f}, "
+                         "{:.1f}, {:.1f}) mm)",
+                         inversions, first_cell, c.x(), c.y(), c.z());
+    };
     const Stopwatch t0;
     if (!evaluate(x, P, true, res)) fail_runtime("the predictor inverts an element");
     rep.assembly_seconds += t0.seconds();
@@ -187,9 +199,9 @@ struct Coupled {
       }
       if (it == max_iterations)
         fail_runtime(
-            "Newton did not converge in {} iterations; |R| (N) / largest volume "
+            "Newton did not converge in {} iterations{}; |R| (N) / largest volume "
             "residual (mL) per iteration:{}",
-            it, history);
+            it, inverted_note(), history);
       std::vector<mech::LowRankTerm> terms;
       Eigen::VectorXd rhs = -res.R;
       double w[2];
@@ -216,16 +228,18 @@ struct Coupled {
         const bool ok = evaluate(y, Q, alpha == 1, trial);
         rep.assembly_seconds += ta.seconds();
         inverted = inverted && !ok;
+        if (!ok && mech.solid().inverted_cell() >= 0 && inversions++ == 0)
+          first_cell = mech.solid().inverted_cell();
         if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
           accepted = true;
           break;
         }
       }
       if (!accepted)
-        fail_runtime("{}; |R| (N) / largest volume residual (mL) per iteration:{}",
+        fail_runtime("{}{}; |R| (N) / largest volume residual (mL) per iteration:{}",
                      inverted ? "every step along the Newton direction inverts an element"
                               : "no step along the Newton direction reduces the residual",
-                     history);
+                     inverted_note(), history);
       x = y;
       for (int c = 0; c < nv; ++c) P[c] = Q[c];
       if (alpha == 1) {

@@ -287,7 +287,12 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       }
     }
   });
-  if (invalid) return kInf;
+  inverted_cell_ = -1;
+  if (invalid) {
+    for (std::size_t c = 0; c < nc && inverted_cell_ < 0; ++c)
+      if (!(deformation_gradient(x, c).determinant() > 0)) inverted_cell_ = static_cast<int>(c);
+    return kInf;
+  }
   double energy = 0;
   for (std::size_t c = 0; c < nc; ++c) {
     energy += cell_energy_[c];

@@ -65,6 +65,9 @@ class Solid {
   // active_scale multiplies the cells' active tension.
   double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
                   double active_scale = 1) const;
+  // After an evaluate that returned +inf: the lowest-numbered inverted cell, or -1 if no cell
+  // inverted (the law overflowed).
+  int inverted_cell() const { return inverted_cell_; }
 
   void set_active_tension(std::vector<double> Ta);  // per cell, Pa
   // nullptr for none; the law must outlive the solid's use of it.
@@ -99,7 +102,8 @@ class Solid {
   std::vector<int> patch_ptr_, patch_;
   std::vector<int> cell_ptr_, cells_, cell_slots_;
   mutable std::vector<int> element_blocks_, patch_blocks_;  // cached for the last matrix seen
-  mutable std::uint64_t cached_for_ = 0;                    // BlockMatrix::pattern_id of the cache
+  mutable std::uint64_t cached_for_ = 0;
+  mutable int inverted_cell_ = -1;                    // BlockMatrix::pattern_id of the cache
   // Per-cell results of the parallel loop of evaluate, kept to avoid reallocating them.
   mutable std::vector<double> cell_energy_;
   mutable std::vector<Eigen::Matrix<double, 12, 1>> cell_force_;
