@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <functional>
+#include <iterator>
 
 #include "heart/core/error.h"
 
@@ -17,52 +19,91 @@ void BlockPattern::couple_all(const int* nodes, int count) {
     for (int j = 0; j < count; ++j) adjacency_[nodes[i]].push_back(nodes[j]);
 }
 
+void BlockPattern::couple_patch(const int* nodes, int count) {
+  for (int i = 0; i < count; ++i)
+    for (int j = 0; j < count; ++j) patch_adjacency_[nodes[i]].push_back(nodes[j]);
+}
+
+namespace {
+
+using Index = Eigen::SparseMatrix<double>::StorageIndex;
+
+// A CSC matrix on the free dofs over the node pairs (a, b) that `coupled` accepts, with each
+// accepted block's 9 value indices in position (-1 elsewhere).
+Eigen::SparseMatrix<double> block_csc(const std::vector<int>& row_ptr, const std::vector<int>& col,
+                                      const std::vector<int>& free, int n,
+                                      const std::function<bool(int)>& coupled,
+                                      const std::function<int(int, int)>& block,
+                                      std::vector<int>& position) {
+  const int nn = static_cast<int>(row_ptr.size()) - 1;
+  // Column (b, j) holds rows (a, i) for a in adjacency(b), i = 0..2, in increasing order (the
+  // pattern is symmetric, so block (a, b) exists with (b, a)).
+  std::vector<Index> outer(n + 1, 0), inner;
+  position.assign(9 * col.size(), -1);
+  for (int b = 0; b < nn; ++b)
+    for (int j = 0; j < 3; ++j) {
+      const int colj = free[3 * b + j];
+      if (colj < 0) continue;
+      for (int k = row_ptr[b]; k < row_ptr[b + 1]; ++k) {
+        const int kab = block(col[k], b);
+        if (!coupled(kab)) continue;
+        for (int i = 0; i < 3; ++i) {
+          const int row = free[3 * col[k] + i];
+          if (row < 0) continue;
+          position[9 * kab + 3 * i + j] = static_cast<int>(inner.size());
+          inner.push_back(row);
+        }
+      }
+      outer[colj + 1] = static_cast<int>(inner.size());
+    }
+  Eigen::SparseMatrix<double> A(n, n);
+  A.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), A.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), A.innerIndexPtr());
+  std::fill(A.valuePtr(), A.valuePtr() + inner.size(), 0.0);
+  return A;
+}
+
+}  // namespace
+
 BlockMatrix::BlockMatrix(BlockPattern pattern, const std::vector<char>& fixed) {
   static std::atomic<std::uint64_t> next_id{1};
   id_ = next_id++;
   const int nn = pattern.nodes();
   if (fixed.size() != static_cast<std::size_t>(3 * nn))
     fail_runtime("BlockMatrix: {} fixed flags for {} nodes", fixed.size(), nn);
+  // The union of the couplings, each block marked assembled or patch-only.
   row_ptr_.assign(nn + 1, 0);
+  std::vector<char> assembled;
   for (int a = 0; a < nn; ++a) {
     auto& adj = pattern.adjacency_[a];
     adj.push_back(a);
     std::sort(adj.begin(), adj.end());
     adj.erase(std::unique(adj.begin(), adj.end()), adj.end());
-    row_ptr_[a + 1] = row_ptr_[a] + static_cast<int>(adj.size());
-    col_.insert(col_.end(), adj.begin(), adj.end());
+    auto& padj = pattern.patch_adjacency_[a];
+    std::sort(padj.begin(), padj.end());
+    padj.erase(std::unique(padj.begin(), padj.end()), padj.end());
+    std::vector<int> all;
+    std::set_union(adj.begin(), adj.end(), padj.begin(), padj.end(), std::back_inserter(all));
+    for (int b : all) assembled.push_back(std::binary_search(adj.begin(), adj.end(), b));
+    has_patches_ = has_patches_ || all.size() > adj.size();
+    row_ptr_[a + 1] = row_ptr_[a] + static_cast<int>(all.size());
+    col_.insert(col_.end(), all.begin(), all.end());
     std::vector<int>().swap(adj);
+    std::vector<int>().swap(padj);
   }
   free_.assign(3 * nn, -1);
   int n = 0;
   for (int d = 0; d < 3 * nn; ++d)
     if (!fixed[d]) free_[d] = n++;
-  // Column (b, j) holds rows (a, i) for a in adjacency(b), i = 0..2, in increasing order (the
-  // pattern is symmetric, so block (a, b) exists with (b, a)).
-  std::vector<Eigen::SparseMatrix<double>::StorageIndex> outer(n + 1, 0), inner;
-  position_.assign(9 * col_.size(), -1);
-  for (int b = 0; b < nn; ++b)
-    for (int j = 0; j < 3; ++j) {
-      const int colj = free_[3 * b + j];
-      if (colj < 0) continue;
-      for (int k = row_ptr_[b]; k < row_ptr_[b + 1]; ++k) {
-        const int a = col_[k];
-        const int kab = block(a, b);
-        for (int i = 0; i < 3; ++i) {
-          const int row = free_[3 * a + i];
-          if (row < 0) continue;
-          position_[9 * kab + 3 * i + j] = static_cast<int>(inner.size());
-          inner.push_back(row);
-        }
-      }
-      outer[colj + 1] = static_cast<int>(inner.size());
-    }
-  std::vector<double> values(inner.size(), 0.0);
-  A_.resize(n, n);
-  A_.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
-  std::copy(outer.begin(), outer.end(), A_.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), A_.innerIndexPtr());
-  std::fill(A_.valuePtr(), A_.valuePtr() + inner.size(), 0.0);
+  auto block_of = [this](int a, int b) { return block(a, b); };
+  A_ = block_csc(row_ptr_, col_, free_, n, [&](int k) { return assembled[k] != 0; }, block_of,
+                 position_);
+  if (!has_patches_) return;
+  full_ = block_csc(row_ptr_, col_, free_, n, [](int) { return true; }, block_of, full_position_);
+  to_full_.assign(A_.nonZeros(), -1);
+  for (std::size_t v = 0; v < position_.size(); ++v)
+    if (position_[v] >= 0) to_full_[position_[v]] = full_position_[v];
 }
 
 int BlockMatrix::block(int a, int b) const {
@@ -78,6 +119,58 @@ void BlockMatrix::add(int k, const Eigen::Matrix3d& B) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (p[3 * i + j] >= 0) v[p[3 * i + j]] += B(i, j);
+  full_current_ = false;
+}
+
+PatchTerms& BlockMatrix::new_patch_terms() {
+  if (!has_patches_) fail_runtime("BlockMatrix: patch terms on a pattern without patches");
+  full_current_ = false;
+  return patches_.emplace_back();
+}
+
+const Eigen::SparseMatrix<double>& BlockMatrix::matrix() const {
+  if (!has_patches_) return A_;
+  if (full_current_) return full_;
+  double* v = full_.valuePtr();
+  std::fill(v, v + full_.nonZeros(), 0.0);
+  for (Eigen::Index k = 0; k < A_.nonZeros(); ++k) v[to_full_[k]] = A_.valuePtr()[k];
+  for (const PatchTerms& terms : patches_) {
+    std::size_t b = 0;
+    for (int t = 0; t < terms.count; ++t) {
+      const int first = terms.ptr[t], size = terms.ptr[t + 1] - first;
+      const Eigen::Vector3d* g = &terms.g[first];
+      for (int i = 0; i < size; ++i)
+        for (int j = 0; j < size; ++j) {
+          const int* p = &full_position_[9 * terms.blocks[b++]];
+          const Eigen::Vector3d sg = terms.s[t] * g[i];
+          for (int r = 0; r < 3; ++r)
+            for (int c = 0; c < 3; ++c)
+              if (p[3 * r + c] >= 0) v[p[3 * r + c]] += sg[r] * g[j][c];
+        }
+    }
+  }
+  full_current_ = true;
+  return full_;
+}
+
+Eigen::VectorXd BlockMatrix::multiply(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd y = A_ * x;
+  for (const PatchTerms& terms : patches_)
+    for (int t = 0; t < terms.count; ++t) {
+      double gx = 0;
+      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
+        for (int i = 0; i < 3; ++i) {
+          const int f = free_[3 * terms.node[e] + i];
+          if (f >= 0) gx += terms.g[e][i] * x[f];
+        }
+      gx *= terms.s[t];
+      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
+        for (int i = 0; i < 3; ++i) {
+          const int f = free_[3 * terms.node[e] + i];
+          if (f >= 0) y[f] += gx * terms.g[e][i];
+        }
+    }
+  return y;
 }
 
 Eigen::VectorXd BlockMatrix::restrict(const Eigen::VectorXd& full) const {

@@ -6,20 +6,38 @@
 #include <Eigen/Sparse>
 
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 namespace heart::mech {
 
 class BlockPattern {
  public:
-  explicit BlockPattern(int nodes) : adjacency_(nodes) {}
+  explicit BlockPattern(int nodes) : adjacency_(nodes), patch_adjacency_(nodes) {}
   void couple(int a, int b);  // both (a, b) and (b, a)
   void couple_all(const int* nodes, int count);
+  // Couplings that only patch terms (below) fill: kept out of the assembled blocks.
+  void couple_patch(const int* nodes, int count);
   int nodes() const { return static_cast<int>(adjacency_.size()); }
 
  private:
   friend class BlockMatrix;
-  std::vector<std::vector<int>> adjacency_;
+  std::vector<std::vector<int>> adjacency_, patch_adjacency_;
+};
+
+// A sum of symmetric node-patch terms sum_t s_t g_t g_t' (g_t: a 3-vector per node of the
+// patch of term t), kept beside the assembled blocks. The nodal-pressure solid's volumetric
+// tangent has this form and couples each node's whole patch (2-ring neighbourhoods): added
+// block by block it costs more than the rest of the assembly, yet only a factorisation needs
+// it as blocks. Products use the terms as they are (a few flops per patch entry).
+struct PatchTerms {
+  int count = 0;
+  const int* ptr = nullptr;     // term t covers the entries ptr[t] .. ptr[t + 1]
+  const int* node = nullptr;    // per entry, its node
+  const int* blocks = nullptr;  // per term, its size^2 block indices, row by row, one term after
+                                // the other
+  std::vector<Eigen::Vector3d> g;  // per entry
+  std::vector<double> s;           // per term
 };
 
 class BlockMatrix {
@@ -27,25 +45,46 @@ class BlockMatrix {
   // fixed: per degree of freedom 3 a + i, nonzero where it is prescribed (no row, no column).
   BlockMatrix(BlockPattern pattern, const std::vector<char>& fixed);
 
-  int block(int a, int b) const;  // block index of the pair (a, b); -1 if not in the pattern
+  // Block index of the pair (a, b); -1 if not in the pattern. Blocks that only patch couplings
+  // made take patch terms only.
+  int block(int a, int b) const;
   void add(int block, const Eigen::Matrix3d& B);
   void add(int a, int b, const Eigen::Matrix3d& B) { add(block(a, b), B); }
-  void set_zero() { std::fill(A_.valuePtr(), A_.valuePtr() + A_.nonZeros(), 0.0); }
+  void set_zero() {
+    std::fill(A_.valuePtr(), A_.valuePtr() + A_.nonZeros(), 0.0);
+    patches_.clear();
+    full_current_ = false;
+  }
+  // A set of patch terms to fill, added to the matrix. Its pointers must stay valid until the
+  // next set_zero.
+  PatchTerms& new_patch_terms();
 
   int free_dofs() const { return static_cast<int>(A_.rows()); }
   int free_index(int dof) const { return free_[dof]; }  // -1 for a fixed one
-  const Eigen::SparseMatrix<double>& matrix() const { return A_; }
+  // The whole matrix on the free dofs, patch terms included (formed on demand).
+  const Eigen::SparseMatrix<double>& matrix() const;
+  // The matrix times x (free dofs), without adding the patch terms to the blocks.
+  Eigen::VectorXd multiply(const Eigen::VectorXd& x) const;
   Eigen::VectorXd restrict(const Eigen::VectorXd& full) const;  // free entries of a 3N vector
   Eigen::VectorXd extend(const Eigen::VectorXd& free) const;    // zeros on the fixed ones
   std::size_t blocks() const { return col_.size(); }
   std::uint64_t pattern_id() const { return id_; }  // the same for copies of one pattern
 
  private:
-  std::vector<int> row_ptr_, col_;  // node-pair CSR
-  std::vector<int> position_;       // per block, 9 value indices in A_ (or -1)
+  std::vector<int> row_ptr_, col_;  // node-pair CSR of all the couplings
+  // Per block, 9 value indices in A_ (the assembled couplings; -1 for a fixed dof or a patch
+  // coupling) and in full_ (every coupling).
+  std::vector<int> position_, full_position_;
   std::vector<int> free_;
   Eigen::SparseMatrix<double> A_;
+  std::deque<PatchTerms> patches_;
+  // A_ plus the patch terms on every coupling, made by matrix() when something changed.
+  mutable Eigen::SparseMatrix<double> full_;
+  mutable bool full_current_ = false;
+  std::vector<int> to_full_;  // per value of A_, its index in full_
+  bool has_patches_ = false;
   std::uint64_t id_;
+
 };
 
 }  // namespace heart::mech

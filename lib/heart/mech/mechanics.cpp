@@ -220,7 +220,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
                                             const std::vector<LowRankTerm>& low_rank,
                                             NewtonReport& report) {
   const Stopwatch start;
-  const auto& A = problem_.matrix().matrix();
+  const BlockMatrix& K = problem_.matrix();
   Eigen::VectorXd dx;
   // The tangent changes little from one Newton iteration (and load step) to the next: CG
   // preconditioned by the last unshifted Cholesky factor usually solves the new system in a
@@ -240,7 +240,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
     double rz = r.dot(z);
     bool converged = bnorm == 0;
     for (int k = 0; k < options_.reuse_iterations && !converged; ++k) {
-      Eigen::VectorXd Ap = A * p;
+      Eigen::VectorXd Ap = K.multiply(p);
       pre.apply(p, Ap);
       const double pAp = p.dot(Ap);
       if (!(pAp > 0)) break;
@@ -265,6 +265,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   ++report.factorisations;
   bool done = false;
   reusable_factor_ = false;
+  const auto& A = K.matrix();
   auto solve_with = [&](const auto& solver) {
     const LowRankSolve lr([&](const Eigen::VectorXd& b) { return solver.solve(b); }, low_rank);
     dx = solver.solve(rhs);

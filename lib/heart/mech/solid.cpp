@@ -167,7 +167,7 @@ void Solid::add_pattern(BlockPattern& pattern) const {
   for (const auto& t : mesh_.tets) pattern.couple_all(t.data(), 4);
   if (options_.volume == VolumeTreatment::nodal)
     for (int n = 0; n < nodes(); ++n)
-      pattern.couple_all(&patch_[patch_ptr_[n]], patch_ptr_[n + 1] - patch_ptr_[n]);
+      pattern.couple_patch(&patch_[patch_ptr_[n]], patch_ptr_[n + 1] - patch_ptr_[n]);
 }
 
 void Solid::cache_blocks(const BlockMatrix& K) const {
@@ -196,15 +196,39 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
   const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
   const Volumetric vol{options_.bulk_modulus};
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
-  // Current volumes and their gradients d_a = dv_e/dx_a = v_e F^-T g_a.
-  std::vector<Eigen::Matrix<double, 3, 4>> dv(nc);
-  std::vector<double> v(nc), vn(nodal ? nn : 0, 0.0);
-  // The cells in parallel into per-cell buffers, then scattered in cell order (so that the
-  // sums do not depend on the number of threads).
+  std::atomic<bool> invalid{false};
+  inverted_cell_ = -1;
+  auto fail = [&]() {
+    for (std::size_t c = 0; c < nc && inverted_cell_ < 0; ++c)
+      if (!(deformation_gradient(x, c).determinant() > 0)) inverted_cell_ = static_cast<int>(c);
+    return kInf;
+  };
+  // The nodal Jacobians first (a cheap pass over the cells), so that the main pass can put
+  // the nodal volumetric forces and their geometric stiffness into each cell's own force and
+  // tangent: one scatter per cell.
+  double energy = 0;
+  std::vector<double> vn(nodal ? nn : 0, 0.0), dU(nodal ? nn : 0, 0.0);
+  if (nodal) {
+    cell_energy_.resize(nc);  // the cells' current volumes, for now
+    parallel_for(nc, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t c = begin; c < end; ++c)
+        cell_energy_[c] = deformation_gradient(x, c).determinant() * volume_[c];
+    });
+    for (std::size_t c = 0; c < nc; ++c)
+      for (int a : mesh_.tets[c]) vn[a] += cell_energy_[c] / 4;
+    for (int n = 0; n < nn; ++n) {
+      const double Jn = vn[n] / node_volume_[n];
+      if (!(Jn > 0)) return fail();
+      energy += nw * node_volume_[n] * vol.U(Jn);
+      dU[n] = nw * vol.dU(Jn);
+    }
+  }
+  // Per cell, into per-cell buffers (so that the sums do not depend on the number of threads).
+  // dv_a = dv_e/dx_a = v_e F^-T g_a.
+  std::vector<Eigen::Matrix<double, 3, 4>> dv(nodal && K ? nc : 0);
   cell_energy_.resize(nc);
   if (force) cell_force_.resize(nc);
   if (K) cell_tangent_.resize(nc);
-  std::atomic<bool> invalid{false};
   parallel_for(nc, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) {
       if (invalid.load(std::memory_order_relaxed)) return;
@@ -214,8 +238,9 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
         invalid = true;
         continue;
       }
-      v[c] = J * volume_[c];
-      dv[c] = v[c] * F.inverse().transpose() * grad_[c].transpose();
+      const double v = J * volume_[c];
+      const Eigen::Matrix<double, 3, 4> dvc = v * F.inverse().transpose() * grad_[c].transpose();
+      if (!dv.empty()) dv[c] = dvc;
       // Isochoric passive part and active stress.
       const Eigen::Matrix3d C = F.transpose() * F;
       static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
@@ -251,6 +276,10 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       We += ew * vol.U(J);
       cell_energy_[c] = volume_[c] * We;
       if (!force && !K) continue;
+      // Volumetric pressure on the cell: its own share and its nodes' mean (nodal).
+      const auto& t = mesh_.tets[c];
+      const double w =
+          ew * vol.dU(J) + (nodal ? 0.25 * (dU[t[0]] + dU[t[1]] + dU[t[2]] + dU[t[3]]) : 0.0);
       // B (6 x 12): dE_eng = B dx.
       const Eigen::Matrix<double, 4, 3>& g = grad_[c];
       Eigen::Matrix<double, 6, 12> B;
@@ -266,82 +295,62 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       if (force) {
         Eigen::Matrix<double, 12, 1>& fe = cell_force_[c];
         fe = V0 * B.transpose() * S;
-        if (ew > 0)
-          for (int a = 0; a < 4; ++a) fe.segment<3>(3 * a) += ew * vol.dU(J) * dv[c].col(a);
+        for (int a = 0; a < 4; ++a) fe.segment<3>(3 * a) += w * dvc.col(a);
       }
       if (K) {
         Eigen::Matrix<double, 12, 12>& Ke = cell_tangent_[c];
         Ke = V0 * B.transpose() * CC * B;
         const Eigen::Matrix3d Sm = from_voigt(S);
+        const double d2 = ew * vol.d2U(J) / V0;
         for (int a = 0; a < 4; ++a)
           for (int b = 0; b < 4; ++b) {
-            Ke.block<3, 3>(3 * a, 3 * b) += V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3;
-            if (ew > 0) {
-              // U'' / V0 d_a d_b' + U' v (a_a a_b' - a_b a_a'), a_a = F^-T g_a.
-              const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];
-              Ke.block<3, 3>(3 * a, 3 * b) +=
-                  ew * (vol.d2U(J) / V0 * dv[c].col(a) * dv[c].col(b).transpose() +
-                        vol.dU(J) * v[c] * (aa * ab.transpose() - ab * aa.transpose()));
-            }
+            // Geometric stiffness of S, the element's own U'' / V0 d_a d_b', and the
+            // pressure's U' v (a_a a_b' - a_b a_a') with a_a = F^-T g_a.
+            const Eigen::Vector3d aa = dvc.col(a) / v, ab = dvc.col(b) / v;
+            Ke.block<3, 3>(3 * a, 3 * b) +=
+                V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3 +
+                d2 * dvc.col(a) * dvc.col(b).transpose() +
+                w * v * (aa * ab.transpose() - ab * aa.transpose());
           }
       }
     }
   });
-  inverted_cell_ = -1;
-  if (invalid) {
-    for (std::size_t c = 0; c < nc && inverted_cell_ < 0; ++c)
-      if (!(deformation_gradient(x, c).determinant() > 0)) inverted_cell_ = static_cast<int>(c);
-    return kInf;
-  }
-  double energy = 0;
-  for (std::size_t c = 0; c < nc; ++c) {
-    energy += cell_energy_[c];
-    if (nodal)
-      for (int a : mesh_.tets[c]) vn[a] += v[c] / 4;
-    if (force)
-      for (int a = 0; a < 4; ++a)
-        force->segment<3>(3 * mesh_.tets[c][a]) += cell_force_[c].segment<3>(3 * a);
-    if (K)
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b)
-          K->add(element_blocks_[16 * c + 4 * a + b], cell_tangent_[c].block<3, 3>(3 * a, 3 * b));
-  }
-  if (!nodal) return energy;
-  // Nodal volumetric energy sum_n V_n U(J_n).
-  std::vector<double> dU(nn);
-  for (int n = 0; n < nn; ++n) {
-    const double Jn = vn[n] / node_volume_[n];
-    energy += nw * node_volume_[n] * vol.U(Jn);
-    dU[n] = nw * vol.dU(Jn);
-  }
-  if (!force && !K) return energy;
-  for (std::size_t c = 0; c < nc; ++c) {
-    const auto& t = mesh_.tets[c];
-    const double w = 0.25 * (dU[t[0]] + dU[t[1]] + dU[t[2]] + dU[t[3]]);
-    if (force)
-      for (int a = 0; a < 4; ++a) force->segment<3>(3 * t[a]) += w * dv[c].col(a);
-    if (K)
-      for (int a = 0; a < 4; ++a)
+  if (invalid) return fail();
+  for (std::size_t c = 0; c < nc; ++c) energy += cell_energy_[c];
+  // Scatter, in parallel by node ranges: each thread owns the forces of its nodes and the
+  // matrix columns of its nodes, and adds to them in cell order, as one thread would.
+  if (force || K)
+    parallel_for(nn, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t c = 0; c < nc; ++c) {
+        const auto& t = mesh_.tets[c];
         for (int b = 0; b < 4; ++b) {
-          if (a == b) continue;
-          const Eigen::Vector3d aa = dv[c].col(a) / v[c], ab = dv[c].col(b) / v[c];
-          K->add(element_blocks_[16 * c + 4 * a + b],
-                 w * v[c] * (aa * ab.transpose() - ab * aa.transpose()));
+          const auto node = static_cast<std::size_t>(t[b]);
+          if (node < lo || node >= hi) continue;
+          if (force) force->segment<3>(3 * t[b]) += cell_force_[c].segment<3>(3 * b);
+          if (K)
+            for (int a = 0; a < 4; ++a)
+              K->add(element_blocks_[16 * c + 4 * a + b],
+                     cell_tangent_[c].block<3, 3>(3 * a, 3 * b));
         }
-  }
-  if (K) {
-    // sum_n U''(J_n) / V_n (dv_n/dx)(dv_n/dx)' over each node's patch.
-    std::vector<Eigen::Vector3d> gn;
-    std::size_t pb = 0;
-    for (int n = 0; n < nn; ++n) {
-      const int size = patch_ptr_[n + 1] - patch_ptr_[n];
-      gn.assign(size, Eigen::Vector3d::Zero());
-      for (int k = cell_ptr_[n]; k < cell_ptr_[n + 1]; ++k)
-        for (int i = 0; i < 4; ++i) gn[cell_slots_[4 * k + i]] += 0.25 * dv[cells_[k]].col(i);
-      const double s = nw * vol.d2U(vn[n] / node_volume_[n]) / node_volume_[n];
-      for (int i = 0; i < size; ++i)
-        for (int j = 0; j < size; ++j) K->add(patch_blocks_[pb++], s * gn[i] * gn[j].transpose());
-    }
+      }
+    });
+  if (nodal && K) {
+    // sum_n U''(J_n) / V_n (dv_n/dx)(dv_n/dx)' over each node's patch, as patch terms.
+    PatchTerms& terms = K->new_patch_terms();
+    terms.count = nn;
+    terms.ptr = patch_ptr_.data();
+    terms.node = patch_.data();
+    terms.blocks = patch_blocks_.data();
+    terms.g.assign(patch_.size(), Eigen::Vector3d::Zero());
+    terms.s.resize(nn);
+    parallel_for(nn, [&](std::size_t lo, std::size_t hi) {
+      for (std::size_t n = lo; n < hi; ++n) {
+        Eigen::Vector3d* gn = &terms.g[patch_ptr_[n]];
+        for (int k = cell_ptr_[n]; k < cell_ptr_[n + 1]; ++k)
+          for (int i = 0; i < 4; ++i) gn[cell_slots_[4 * k + i]] += 0.25 * dv[cells_[k]].col(i);
+        terms.s[n] = nw * vol.d2U(vn[n] / node_volume_[n]) / node_volume_[n];
+      }
+    });
   }
   return energy;
 }
