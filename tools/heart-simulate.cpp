@@ -74,10 +74,11 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
   const beat::EnergyBalance& e = s.energy;
   spdlog::info(
       "energy over the beat: pressure work {:.4f} J + active work {:.4f} J = stored {:+.4f} J + "
-      "kinetic {:+.2e} J + boundary {:+.4f} J + viscous dissipation {:.4f} J; imbalance "
-      "{:.2e} J ({:.2f}% of the active work: backward Euler's own dissipation)",
+      "kinetic {:+.2e} J + boundary {:+.4f} J + viscous dissipation {:.4f} J + dashpots {:.4f} J; "
+      "imbalance {:.2e} J ({:.2f}% of the active work: backward Euler's own dissipation)",
       e.pressure_work, e.active_work, e.stored_change, e.kinetic_change, e.boundary_change,
-      e.viscous_dissipation, e.imbalance(), 100 * std::abs(e.imbalance()) / e.active_work);
+      e.viscous_dissipation, e.boundary_dissipation, e.imbalance(),
+      100 * std::abs(e.imbalance()) / e.active_work);
   if (a.beats > 1) spdlog::info("beat-to-beat change of EDV and ESV: {:.3g}%", 100 * s.beat_change);
   spdlog::info(
       "{} tetrahedra, {} steps: {} Newton iterations ({:.2f} per step), {} factorisations ({} "

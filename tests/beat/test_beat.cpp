@@ -180,4 +180,10 @@ TEST(Beat, EnergyBalanceClosesAtFirstOrderInTheTimeStep) {
   EXPECT_LT(imbalance[1], 0.01);
   EXPECT_GT(imbalance[0] / imbalance[1], 2.0);
   EXPECT_GT(imbalance[1] / imbalance[2], 2.0);
+  // With dashpots on the base (a Robin condition), their dissipation enters the balance.
+  const beat::EnergyBalance d = ellipsoid().run(20, {{"boundary.c_b", 1e6}}).summary.energy;
+  std::printf("with base dashpots: boundary dissipation %.3e J, imbalance %.3e J\n",
+              d.boundary_dissipation, d.imbalance());
+  EXPECT_GT(d.boundary_dissipation, 0);
+  EXPECT_LT(std::abs(d.imbalance()) / d.active_work, 0.01);
 }

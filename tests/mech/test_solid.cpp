@@ -248,3 +248,37 @@ TEST(Solid, StoredEnergyAndViscousDissipationSplitTheEnergy) {
   EXPECT_NEAR(solid.evaluate(x, nullptr, nullptr), E + D / 2, 1e-12 * (E + D));
   EXPECT_NEAR(solid.stored_energy(x), E, 1e-12 * E);
 }
+
+TEST(Solid, SpringAndDashpotTangentsInADynamicStep) {
+  // Robin conditions (springs and dashpots) on every fifth node, with the backward Euler
+  // inertia: the forces and tangent against finite differences of the step's potential.
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  const Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m),
+                    {VolumeTreatment::nodal, 1e6});
+  for (int n = 0; n < m.points.cols(); n += 5) {
+    fx.constraints.springs.nodes.push_back(n);
+    fx.constraints.springs.stiffness.push_back(20.0 + n);
+    fx.constraints.springs.damping.push_back(0.5 + 0.01 * n);
+  }
+  Mechanics problem(solid, fx.constraints, {}, {});
+  Inertia in;
+  in.mass = lumped_mass(m, 1000);
+  in.x_n = perturbed(m.points, 1e-4, 5);
+  in.v_n = Points::Constant(3, m.points.cols(), 1e-3);
+  in.dt = 2e-3;
+  problem.set_inertia(&in);
+  check(problem, perturbed(m.points, 2e-4, 13), 1.0);
+  // The dashpots' share of the residual: c/dt (x - x_n) on their nodes.
+  const Points x = perturbed(m.points, 2e-4, 13);
+  Eigen::VectorXd with, without;
+  problem.evaluate(x, 1.0, &with, false);
+  fx.constraints.springs.damping.clear();
+  Mechanics plain(solid, fx.constraints, {}, {});
+  plain.set_inertia(&in);
+  plain.evaluate(x, 1.0, &without, false);
+  const int n = 10;  // a node with a dashpot (every fifth)
+  const double c = 0.5 + 0.01 * n;
+  EXPECT_LT(((with - without).segment<3>(3 * n) - c / in.dt * (x.col(n) - in.x_n.col(n))).norm(),
+            1e-9 * c / in.dt * (x.col(n) - in.x_n.col(n)).norm());
+}

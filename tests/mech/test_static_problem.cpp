@@ -75,3 +75,32 @@ TEST(StaticProblem, LandProblem1CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("tip_z_mm").back(), 2.868, 0.002);
   EXPECT_GT(r.solver.lu_factorisations, 0);  // the follower face load is not symmetric
 }
+
+TEST(StaticProblem, BaseHeldInZOnlyWithWeakSpringsSlidesOutAndStaysCentred) {
+  // The ellipsoid's base held in z only (free to slide in its plane), with weak springs per
+  // unit area on it against the rigid motions left: the base ring widens, so the apex goes
+  // further than with the base fixed, and the rigid motions stay out: the apex stays as near
+  // the axis as with the base fixed (0.09 mm off it there, from this coarse mesh's asymmetry).
+  const auto land = phantom::land_ellipsoid(1);
+  std::string yaml = kP2;
+  yaml.replace(yaml.find("fixed: [4]\n"), 11,
+               "fixed_components: [{tag: 4, components: [z]}]\n"
+               "springs: [{tag: 4, stiffness: 0.001 kPa/mm}]\n");
+  yaml.replace(yaml.find("steps: 40"), 9, "steps: 20");
+  const StaticProblem p = parse_static_problem(yaml, "p.yaml");
+  ASSERT_EQ(p.fixed_components.size(), 1u);
+  EXPECT_TRUE(p.fixed_components[0].second[2] && !p.fixed_components[0].second[0]);
+  ASSERT_EQ(p.springs.size(), 1u);
+  EXPECT_DOUBLE_EQ(p.springs[0].second, 1e3);  // Pa/m
+  const StaticResult r = run_static_problem(p, land.mesh, land.surfaces, "land");
+  EXPECT_LT(r.path.numbers("endo_apex_z_mm").back(), -25.634 - 0.5);  // the fixed base: -25.634
+  EXPECT_LT(std::abs(r.path.numbers("endo_apex_x_mm").back()), 0.15);
+  EXPECT_LT(std::abs(r.path.numbers("endo_apex_y_mm").back()), 0.15);
+  // Refusals.
+  std::string bad = yaml;
+  expect_refused(bad.replace(bad.find("[z]"), 3, "[w]"), "is not x, y or z");
+  bad = yaml;
+  expect_refused(bad.replace(bad.find("0.001 kPa/mm"), 12, "1 kPa"), "springs[0].stiffness");
+  bad = kP2;
+  expect_refused(bad.replace(bad.find("fixed: [4]\n"), 11, ""), "nothing holds the body");
+}

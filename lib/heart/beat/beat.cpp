@@ -66,50 +66,6 @@ class BcsField final : public mech::FibreStress {
   double dt_ = 1;
 };
 
-// Per node of the tagged triangles: a third of the adjacent areas, and the area-weighted
-// normal oriented out of the mesh.
-struct NodeAreas {
-  std::vector<int> nodes;
-  std::vector<double> area;
-  std::vector<Eigen::Vector3d> normal;
-};
-
-// The mesh's boundary triangles as oriented out of the myocardium, by their sorted nodes.
-using Outward = std::map<Triangle, Triangle>;
-Triangle sorted(Triangle t) {
-  std::sort(t.begin(), t.end());
-  return t;
-}
-Outward outward_faces(const TetMesh& mesh) {
-  Outward outward;
-  for (const auto& f : boundary_faces(mesh)) outward[sorted(f.tri)] = f.tri;
-  return outward;
-}
-
-NodeAreas node_areas(const TetMesh& mesh, const Outward& outward,
-                     const std::vector<Triangle>& tris) {
-  std::map<int, std::pair<double, Eigen::Vector3d>> acc;
-  for (const auto& t : tris) {
-    // Oriented as the mesh boundary is (the surfaces file's winding may differ).
-    auto it = outward.find(sorted(t));
-    const Triangle& o = it == outward.end() ? t : it->second;
-    const Eigen::Vector3d a = 0.5 * (mesh.points.col(o[1]) - mesh.points.col(o[0]))
-                                        .cross(mesh.points.col(o[2]) - mesh.points.col(o[0]));
-    for (int v : o) {
-      auto& e = acc.try_emplace(v, 0.0, Eigen::Vector3d::Zero()).first->second;
-      e.first += a.norm() / 3;
-      e.second += a;
-    }
-  }
-  NodeAreas out;
-  for (const auto& [n, e] : acc) {
-    out.nodes.push_back(n);
-    out.area.push_back(e.first);
-    out.normal.push_back(e.second.normalized());
-  }
-  return out;
-}
-
 std::vector<double> cell_means(const TetMesh& mesh, const std::string& name,
                                const std::string& source) {
   const auto& a =
@@ -281,6 +237,7 @@ std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s) {
                            {"energy_kinetic_change_J", e.kinetic_change},
                            {"energy_boundary_change_J", e.boundary_change},
                            {"energy_viscous_dissipation_J", e.viscous_dissipation},
+                           {"energy_boundary_dissipation_J", e.boundary_dissipation},
                            {"energy_imbalance_J", e.imbalance()}});
   const auto solver_rows = s.solver.rows();
   rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
@@ -327,17 +284,19 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   mech::Constraints cons;
   cons.fixed.assign(3 * nn, 0);
   const auto base = tagged_mesh_triangles(surfaces, 4, nn, surf_source);
-  const Outward outward = outward_faces(mesh);
-  if (params.boundary.k_base > 0) {
+  if (params.boundary.k_base > 0 || params.boundary.c_base > 0) {
     if (base.empty()) fail_input("{}: no base (tag 4) for the base springs", surf_source);
-    const NodeAreas a = node_areas(mesh, outward, base);
+    const NodeAreas a = node_areas(mesh, base);
     cons.springs.nodes = a.nodes;
-    for (double A : a.area) cons.springs.stiffness.push_back(params.boundary.k_base * A);
+    for (double A : a.area) {
+      cons.springs.stiffness.push_back(params.boundary.k_base * A);
+      if (params.boundary.c_base > 0) cons.springs.damping.push_back(params.boundary.c_base * A);
+    }
   }
   if (params.boundary.pericardium_stiffness > 0) {
     const auto epi = tagged_mesh_triangles(surfaces, 3, nn, surf_source);
     if (epi.empty()) fail_input("{}: no epicardium (tag 3) for the pericardium", surf_source);
-    const NodeAreas a = node_areas(mesh, outward, epi);
+    const NodeAreas a = node_areas(mesh, epi);
     cons.contact.nodes = a.nodes;
     cons.contact.normals = a.normal;
     cons.contact.gap.assign(a.nodes.size(), params.boundary.pericardium_offset);
@@ -502,6 +461,9 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
       E.boundary_change += boundary1 - boundary;
       for (Eigen::Index n = 0; n < nn; ++n)
         E.kinetic_change += 0.5 * mass[n] * (v1.col(n).squaredNorm() - v_n.col(n).squaredNorm());
+      for (std::size_t i = 0; i < cons.springs.damping.size(); ++i)
+        E.boundary_dissipation +=
+            cons.springs.damping[i] * dt * v1.col(cons.springs.nodes[i]).squaredNorm();
       stored = stored1;
       boundary = boundary1;
       bcs.end_step(e1);

@@ -48,15 +48,15 @@ struct BeatOptions {
 // The energy balance over a beat (J): the work of the cavity pressures on the wall and of the
 // active fibre stress on the tissue (trapezoidal sums of P dV and -V_e sigma de_1D) against the
 // change of the stored elastic, kinetic and boundary (springs, pericardium) energies and the
-// matrix viscosity's dissipation. The exact solution closes it; backward Euler leaves an
+// dissipation of the matrix viscosity and of the base dashpots. The exact solution closes it; backward Euler leaves an
 // imbalance of first order in dt (its own numerical dissipation).
 struct EnergyBalance {
   double pressure_work = 0, active_work = 0;
   double stored_change = 0, kinetic_change = 0, boundary_change = 0;
-  double viscous_dissipation = 0;
+  double viscous_dissipation = 0, boundary_dissipation = 0;
   double imbalance() const {
     return pressure_work + active_work - stored_change - kinetic_change - boundary_change -
-           viscous_dissipation;
+           viscous_dissipation - boundary_dissipation;
   }
 };
 

@@ -53,6 +53,8 @@ const io::ParameterSchema& beat_schema() {
       {"passive.density", "kg/m^3", 1060, 100, 10000, "tissue density"},
       {"boundary.k_b", "kPa/mm", 5, 1e-3, 1e6,
        "base springs to rest, per unit area (the only support of the heart)"},
+      {"boundary.c_b", "kPa.s/mm", 0, 0, 1e6,
+       "base dashpots per unit area (with k_b: a Robin condition); 0: none"},
       {"boundary.pericardium_offset", "mm", 2, 0.01, 50,
        "gap between the epicardium and the pericardium at end-diastole"},
       {"boundary.pericardium_stiffness", "kPa/mm", 20, 0, 1e6,
@@ -108,7 +110,7 @@ BeatParameters beat_parameters(const io::Parameters& p) {
   b.passive = {p.si("passive.c1"),        p.si("passive.c2"),
                p.si("passive.K"),         p.si("passive.element_fraction"),
                p.si("passive.viscosity"), p.si("passive.density")};
-  b.boundary = {p.si("boundary.k_b"), p.si("boundary.pericardium_offset"),
+  b.boundary = {p.si("boundary.k_b"), p.si("boundary.c_b"), p.si("boundary.pericardium_offset"),
                 p.si("boundary.pericardium_stiffness")};
   const double up = p.si("atrium.t_up"), down = p.si("atrium.t_down"), w = p.si("atrium.width");
   if (!(up < down) || down + 4 * w > 1)

@@ -29,6 +29,7 @@ struct PassiveParameters {
 
 struct BoundaryParameters {
   double k_base = 0;                 // Pa/m, springs to rest on the base (per unit area)
+  double c_base = 0;                 // Pa s/m, dashpots on the base (per unit area)
   double pericardium_offset = 0;     // m
   double pericardium_stiffness = 0;  // Pa/m (per unit area)
 };

@@ -46,9 +46,11 @@ Mechanics::Mechanics(const Solid& solid, Constraints constraints, std::vector<Ca
       cavities_(std::move(cavities)),
       faces_(std::move(faces)),
       K_(make_matrix(solid, constraints_.fixed, cavities_, faces_)) {
-  if (constraints_.springs.nodes.size() != constraints_.springs.stiffness.size())
-    fail_runtime("springs: {} nodes, {} stiffnesses", constraints_.springs.nodes.size(),
-                 constraints_.springs.stiffness.size());
+  const auto& sp = constraints_.springs;
+  if (sp.nodes.size() != sp.stiffness.size() ||
+      (!sp.damping.empty() && sp.damping.size() != sp.nodes.size()))
+    fail_runtime("springs: {} nodes, {} stiffnesses, {} dampings", sp.nodes.size(),
+                 sp.stiffness.size(), sp.damping.size());
   const auto& c = constraints_.contact;
   if (c.nodes.size() != c.normals.size() || c.nodes.size() != c.gap.size() ||
       c.nodes.size() != c.stiffness.size())
@@ -106,6 +108,15 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
       energy += 0.5 * in.mass[n] * (a * e.squaredNorm() + b * d.squaredNorm());
       if (R) R->segment<3>(3 * n) += in.mass[n] * (a * e + b * d);
       if (tangent) K_.add(n, n, in.mass[n] * (a + b) * Eigen::Matrix3d::Identity());
+    }
+    const auto& s = constraints_.springs;
+    for (std::size_t i = 0; i < s.damping.size(); ++i) {
+      const int n = s.nodes[i];
+      const double c = s.damping[i] / in.dt;
+      const Eigen::Vector3d d = x.col(n) - in.x_n.col(n);
+      energy += 0.5 * c * d.squaredNorm();
+      if (R) R->segment<3>(3 * n) += c * d;
+      if (tangent) K_.add(n, n, c * Eigen::Matrix3d::Identity());
     }
   }
   return energy;

@@ -52,9 +52,12 @@ struct FaceLoad {
   Ramp pressure;                    // Pa
 };
 
+// Springs to the reference positions, and dashpots beside them (a Robin condition) that act
+// in dynamic steps: the force c (x - x_n) / dt, with potential c/(2 dt) |x - x_n|^2.
 struct NodeSprings {
   std::vector<int> nodes;
   std::vector<double> stiffness;  // N/m per node
+  std::vector<double> damping;    // N s/m per node (empty: none)
 };
 
 // Backward Euler inertia for one time step: the incremental potential

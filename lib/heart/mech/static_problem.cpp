@@ -13,6 +13,7 @@
 #include "heart/core/units.h"
 #include "heart/io/files.h"
 #include "heart/mesh/surface_repair.h"
+#include "heart/mesh/tet_mesh_ops.h"
 
 namespace heart::mech {
 namespace {
@@ -131,7 +132,41 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
     p.bulk_modulus = v.quantity("K", "kPa", 1e-6, 1e9);
     p.element_fraction = v.quantity("element_fraction", "1", 0, 1, 0.0);
   }
-  for (const auto& t : top.node("fixed")) p.fixed_tags.push_back(t.as<int>());
+  if (top.has("fixed"))
+    for (const auto& t : top.node("fixed")) p.fixed_tags.push_back(t.as<int>());
+  auto list = [&](const char* key) {
+    const YAML::Node n = top.node(key);
+    if (!n.IsSequence()) fail_input("{}:{}: '{}' must be a list", source, Reader::line(n), key);
+    return n;
+  };
+  if (top.has("fixed_components")) {
+    const YAML::Node n = list("fixed_components");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      Reader f(n[i], source, fmt::format("fixed_components[{}].", i));
+      const int tag = f.integer("tag", 1, 1000);
+      std::array<bool, 3> held = {false, false, false};
+      const YAML::Node c = f.node("components");
+      for (const auto& comp : c) {
+        const auto name = comp.as<std::string>();
+        if (name != "x" && name != "y" && name != "z")
+          fail_input("{}:{}: 'fixed_components[{}].components': '{}' is not x, y or z", source,
+                     Reader::line(comp), i, name);
+        held[name[0] - 'x'] = true;
+      }
+      p.fixed_components.emplace_back(tag, held);
+    }
+  }
+  if (top.has("springs")) {
+    const YAML::Node n = list("springs");
+    for (std::size_t i = 0; i < n.size(); ++i) {
+      Reader f(n[i], source, fmt::format("springs[{}].", i));
+      const int tag = f.integer("tag", 1, 1000);
+      p.springs.emplace_back(tag, f.quantity("stiffness", "kPa/mm", 0, 1e9));
+    }
+  }
+  if (p.fixed_tags.empty() && p.fixed_components.empty() && p.springs.empty())
+    fail_input("{}: nothing holds the body: give 'fixed', 'fixed_components' or 'springs'",
+               source);
   if (top.has("cavity")) p.cavity_tag = top.integer("cavity", 1, 1000);
   if (top.has("face")) p.face_tag = top.integer("face", 1, 1000);
   const YAML::Node stages = top.node("stages");
@@ -203,6 +238,17 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     for (const auto& t : tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"))
       for (int a : t)
         for (int i = 0; i < 3; ++i) cons.fixed[3 * a + i] = 1;
+  for (const auto& [tag, held] : p.fixed_components)
+    for (const auto& t : tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"))
+      for (int a : t)
+        for (int i = 0; i < 3; ++i)
+          if (held[i]) cons.fixed[3 * a + i] = 1;
+  for (const auto& [tag, k] : p.springs) {
+    const NodeAreas a = node_areas(
+        mesh, tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"));
+    cons.springs.nodes.insert(cons.springs.nodes.end(), a.nodes.begin(), a.nodes.end());
+    for (double A : a.area) cons.springs.stiffness.push_back(k * A);
+  }
   std::vector<CavityLoad> cavities;
   std::vector<FaceLoad> faces;
   if (p.cavity_tag)

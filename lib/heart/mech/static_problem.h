@@ -7,12 +7,15 @@
 //   volume: {treatment: nodal, K: 10 MPa, element_fraction: 0}
 //                                              # nodal (Bonet-Burton) or element (plain P1)
 //   fixed: [4]                                 # surface tags held in all directions
+//   fixed_components: [{tag: 2, components: [z]}]  # or in some directions only
+//   springs: [{tag: 3, stiffness: 1 kPa/mm}]   # springs to rest, per unit area of the tag
 //   cavity: 1                                  # tag of the cavity surface (closed at rings)
 //   face: 2                                    # tag of an open face under follower pressure
 //   stages:                                    # each ramps linearly from the previous values
 //     - {steps: 40, cavity_pressure: 10 kPa, face_pressure: 0, active_tension: 0}
 //   probes: {endo_apex: [0, 0, -17]}           # mm; the nearest mesh node is reported
 //   newton: {tolerance: 1e-9, max_iterations: 25}
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -36,6 +39,8 @@ struct StaticProblem {
   double bulk_modulus = 0;  // Pa
   double element_fraction = 0;
   std::vector<int> fixed_tags;
+  std::vector<std::pair<int, std::array<bool, 3>>> fixed_components;  // tag, x y z held
+  std::vector<std::pair<int, double>> springs;                        // tag, Pa/m per area
   int cavity_tag = 0, face_tag = 0;  // 0: none
   std::vector<StaticStage> stages;
   std::vector<std::pair<std::string, Eigen::Vector3d>> probes;  // m

@@ -166,4 +166,32 @@ SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangl
   return s;
 }
 
+NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles) {
+  auto sorted = [](Triangle t) {
+    std::sort(t.begin(), t.end());
+    return t;
+  };
+  std::map<Triangle, Triangle> outward;
+  for (const auto& f : boundary_faces(mesh)) outward[sorted(f.tri)] = f.tri;
+  std::map<int, std::pair<double, Eigen::Vector3d>> acc;
+  for (const auto& t : triangles) {
+    auto it = outward.find(sorted(t));
+    const Triangle& o = it == outward.end() ? t : it->second;
+    const Eigen::Vector3d a = 0.5 * (mesh.points.col(o[1]) - mesh.points.col(o[0]))
+                                        .cross(mesh.points.col(o[2]) - mesh.points.col(o[0]));
+    for (int v : o) {
+      auto& e = acc.try_emplace(v, 0.0, Eigen::Vector3d::Zero()).first->second;
+      e.first += a.norm() / 3;
+      e.second += a;
+    }
+  }
+  NodeAreas out;
+  for (const auto& [n, e] : acc) {
+    out.nodes.push_back(n);
+    out.area.push_back(e.first);
+    out.normal.push_back(e.second.normalized());
+  }
+  return out;
+}
+
 }  // namespace heart

@@ -18,6 +18,16 @@ struct BoundaryFace {
 // Faces that belong to exactly one tetrahedron, in a deterministic order.
 std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
 
+// Per node of some boundary triangles of the mesh: a third of the adjacent areas, and the
+// area-weighted normal oriented out of the mesh (whatever the triangles' own winding), for
+// boundary conditions given per unit area.
+struct NodeAreas {
+  std::vector<int> nodes;
+  std::vector<double> area;                 // m^2
+  std::vector<Eigen::Vector3d> normal;      // unit
+};
+NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles);
+
 // Where two parts of a mesh touch only along an edge (the edge is on four or more boundary
 // faces), removes the tetrahedra of all but the largest face-connected fan around that edge,
 // until the boundary is edge-manifold; then drops unused points. Returns the number of
