@@ -25,6 +25,20 @@ stages:
 probes:
   tip: [10, 0.5, 1]
 )";
+
+// The coarse Land ellipsoid activated from its endocardium: d/a.vtu and d/s.vtp.
+void activated_ellipsoid(const fs::path& d) {
+  const std::string ds = d.string();
+  auto r = test::run_tool("heart-phantom", fmt::format("-q --land-ellipsoid --resolution 1 -o "
+                                                       "{0}/e.vtu --surfaces {0}/s.vtp",
+                                                       ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::ofstream(d / "on.csv") << "region,t_ms\nlv,0\n";
+  r = test::run_tool("heart-activate", fmt::format("-q {0}/e.vtu --onsets {0}/on.csv --surfaces "
+                                                   "{0}/s.vtp --period 0.93 -o {0}/a.vtu",
+                                                   ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
 }
 
 TEST(HeartSimulate, StaticBeamWritesTheLoadPathAndRefusesBadInput) {
@@ -73,15 +87,8 @@ TEST(HeartSimulate, StaticBeamWritesTheLoadPathAndRefusesBadInput) {
 TEST(HeartSimulate, BeatWritesCurvesAndRefusesBadInput) {
   const fs::path d = test::temp_dir();
   const std::string ds = d.string();
-  auto r = test::run_tool("heart-phantom", fmt::format("-q --land-ellipsoid --resolution 1 -o "
-                                                       "{0}/e.vtu --surfaces {0}/s.vtp",
-                                                       ds));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ofstream(d / "on.csv") << "region,t_ms\nlv,0\n";
-  r = test::run_tool("heart-activate", fmt::format("-q {0}/e.vtu --onsets {0}/on.csv --surfaces "
-                                                   "{0}/s.vtp --period 0.93 -o {0}/a.vtu",
-                                                   ds));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_NO_FATAL_FAILURE(activated_ellipsoid(d));
+  test::RunResult r;
   // The defaults round-trip through --print-defaults.
   r = test::run_tool("heart-simulate", fmt::format("--print-defaults {0}/defaults.yaml", ds));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -140,15 +147,8 @@ TEST(HeartSimulate, AnElementInvertedDuringTheBeatStopsItWithTheTimeAndTheCell) 
   // message with the time, the step, the inverted cell and the residual history, no output.
   const fs::path d = test::temp_dir();
   const std::string ds = d.string();
-  auto r = test::run_tool("heart-phantom", fmt::format("-q --land-ellipsoid --resolution 1 -o "
-                                                       "{0}/e.vtu --surfaces {0}/s.vtp",
-                                                       ds));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  std::ofstream(d / "on.csv") << "region,t_ms\nlv,0\n";
-  r = test::run_tool("heart-activate", fmt::format("-q {0}/e.vtu --onsets {0}/on.csv --surfaces "
-                                                   "{0}/s.vtp --period 0.93 -o {0}/a.vtu",
-                                                   ds));
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_NO_FATAL_FAILURE(activated_ellipsoid(d));
+  test::RunResult r;
   std::ofstream(d / "brutal.yaml") << R"(beat: {frames: 10}
 active: {stress_scale: 1, sigma0: 100 MPa, k0: 0 MPa, E_s: 1000 MPa, mu: 0 MPa.s, k_ATP: 1000 1/s}
 passive: {viscosity: 0 kPa.s}
