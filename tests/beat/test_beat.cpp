@@ -1,6 +1,7 @@
 // The beat on the Land et al. 2015 ellipsoid (one ventricle, 1,140 tetrahedra): the four phases
 // in order with the volume held in the isovolumetric ones, first-order convergence of the
-// volume curve in the time step, and observations that vary smoothly with a parameter.
+// volume curve in the time step, observations that vary smoothly with the calibrated
+// parameters, the passive limit against the static solver, and the energy balance.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -98,19 +99,33 @@ TEST(Beat, VolumeCurveConvergesAtFirstOrderInTheTimeStep) {
   EXPECT_LT(d1 / d2, 3.0);
 }
 
-TEST(Beat, ObservationsAreSmoothInTheActiveStress) {
-  // Central differences of ESV and peak pressure in sigma0 at two step sizes agree: no noise
-  // from the solver or from valve events snapped to the time grid.
-  auto obs = [](double sigma0) {
-    const auto r = ellipsoid().run(10, {{"active.sigma0", sigma0}});
-    return std::array<double, 2>{r.summary.ESV[0], r.summary.peak_P[0]};
+TEST(Beat, ObservationsAreSmoothInTheCalibratedParameters) {
+  // The paper's X0 = [sigma0, K, R_p, mu]: central differences of ESV (V_min), peak pressure,
+  // q_max and q_min in each, at steps of 2% and 4%, agree. Noise from the solver or from valve
+  // events snapped to the time grid would show as a mismatch, amplified as the UT's
+  // sigma-point weights would amplify it.
+  auto obs = [](const std::string& key, double value) {
+    const auto r = ellipsoid().run(10, {{key, value}});
+    const auto q = r.curves.numbers("q_LV_mL_s");
+    return std::array<double, 4>{r.summary.ESV[0], r.summary.peak_P[0],
+                                 *std::max_element(q.begin(), q.end()),
+                                 *std::min_element(q.begin(), q.end())};
   };
-  const double s0 = 7e6, h = 0.02 * s0;
-  const auto m2 = obs(s0 - 2 * h), m1 = obs(s0 - h), p1 = obs(s0 + h), p2 = obs(s0 + 2 * h);
-  for (int k = 0; k < 2; ++k) {
-    const double d1 = (p1[k] - m1[k]) / (2 * h), d2 = (p2[k] - m2[k]) / (4 * h);
-    EXPECT_NE(d1, 0.0);
-    EXPECT_NEAR(d1, d2, 0.02 * std::abs(d2)) << (k == 0 ? "ESV" : "peak pressure");
+  const char* names[4] = {"ESV", "peak pressure", "q_max", "q_min"};
+  const std::vector<std::pair<std::string, double>> X0 = {
+      {"active.sigma0", 7e6}, {"passive.K", 13e6}, {"lv.R_p", 3000e6}, {"active.mu", 0.28e6}};
+  for (const auto& [key, x0] : X0) {
+    const double h = 0.02 * x0;
+    const auto m2 = obs(key, x0 - 2 * h), m1 = obs(key, x0 - h), p1 = obs(key, x0 + h),
+               p2 = obs(key, x0 + 2 * h);
+    for (int k = 0; k < 4; ++k) {
+      const double d1 = (p1[k] - m1[k]) / (2 * h), d2 = (p2[k] - m2[k]) / (4 * h);
+      const double scale = std::abs(p1[k]) / x0;  // about a relative sensitivity of 1
+      std::printf("%s: d %s = %.4g (h), %.4g (2h)\n", key.c_str(), names[k], d1, d2);
+      // Agree to 2% of themselves, or to 1e-3 of a unit relative sensitivity where the
+      // observation hardly depends on the parameter.
+      EXPECT_NEAR(d1, d2, std::max(0.02 * std::abs(d2), 1e-3 * scale)) << key << ", " << names[k];
+    }
   }
 }
 
