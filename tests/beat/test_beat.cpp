@@ -129,6 +129,25 @@ TEST(Beat, ObservationsAreSmoothInTheCalibratedParameters) {
   }
 }
 
+TEST(Beat, EveryTable1RangeEndFinishes) {
+  // A sweep explores each parameter over its Table 1 range with the others at their defaults:
+  // every end of every range must give a beat that finishes and ejects. (At dt = T/40 the
+  // short isovolumetric relaxation can fall inside one step, so the phases are not counted.)
+  int runs = 0;
+  for (const auto& spec : beat::beat_schema().specs()) {
+    if (!spec.has_range()) continue;
+    const double to_si = units::parse_unit(spec.unit).to_si;
+    for (double v : {spec.range_lo, spec.range_hi}) {
+      SCOPED_TRACE(fmt::format("{} = {} {}", spec.key, v, spec.unit));
+      beat::BeatResult r;
+      ASSERT_NO_THROW(r = ellipsoid().run(10, {{spec.key, v * to_si}}));
+      EXPECT_GT(r.summary.EF[0], 0.05);
+      ++runs;
+    }
+  }
+  EXPECT_GE(runs, 20);
+}
+
 TEST(Beat, PassiveFillingReachesTheStaticSolution) {
   // No active stress, a near-rigid base, no pericardium, and an atrial kick held from 0.3 to
   // 0.93 of the period: 0.4 s into its plateau the filling has all but stopped (0.4% of the
