@@ -39,7 +39,7 @@ void activated_ellipsoid(const fs::path& d) {
                                                    ds));
   ASSERT_EQ(r.exit_code, 0) << r.err;
 }
-}
+}  // namespace
 
 TEST(HeartSimulate, StaticBeamWritesTheLoadPathAndRefusesBadInput) {
   const fs::path d = test::temp_dir();

@@ -8,7 +8,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <map>
 #include <memory>
 
 #include "heart/core/error.h"
@@ -136,9 +135,10 @@ struct Coupled {
       const TetMesh& m = mech.solid().mesh();
       Eigen::Vector3d c = Eigen::Vector3d::Zero();
       for (int a : m.tets[first_cell]) c += m.points.col(a) / (4 * units::mm);
-      return fmt::format("; {} trial states inverted an element (first cell {} at ({:.1f}, "
-                         "{:.1f}, {:.1f}) mm)",
-                         inversions, first_cell, c.x(), c.y(), c.z());
+      return fmt::format(
+          "; {} trial states inverted an element (first cell {} at ({:.1f}, "
+          "{:.1f}, {:.1f}) mm)",
+          inversions, first_cell, c.x(), c.y(), c.z());
     };
     const Stopwatch t0;
     if (!evaluate(x, P, true, res)) fail_runtime("the predictor inverts an element");

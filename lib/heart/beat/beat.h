@@ -48,8 +48,8 @@ struct BeatOptions {
 // The energy balance over a beat (J): the work of the cavity pressures on the wall and of the
 // active fibre stress on the tissue (trapezoidal sums of P dV and -V_e sigma de_1D) against the
 // change of the stored elastic, kinetic and boundary (springs, pericardium) energies and the
-// dissipation of the matrix viscosity and of the base dashpots. The exact solution closes it; backward Euler leaves an
-// imbalance of first order in dt (its own numerical dissipation).
+// dissipation of the matrix viscosity and of the base dashpots. The exact solution closes it;
+// backward Euler leaves an imbalance of first order in dt (its own numerical dissipation).
 struct EnergyBalance {
   double pressure_work = 0, active_work = 0;
   double stored_change = 0, kinetic_change = 0, boundary_change = 0;
@@ -76,7 +76,7 @@ struct BeatSummary {
   double max_final_residual = 0;       // N
   double seconds = 0;
   std::vector<std::string> events;  // valve events, "t_s ventricle phase"
-  EnergyBalance energy;              // over the last beat
+  EnergyBalance energy;             // over the last beat
 };
 
 // The summary as quantity,value rows in the files' units (heart-simulate --summary).

@@ -97,10 +97,11 @@ BlockMatrix::BlockMatrix(BlockPattern pattern, const std::vector<char>& fixed) {
   for (int d = 0; d < 3 * nn; ++d)
     if (!fixed[d]) free_[d] = n++;
   auto block_of = [this](int a, int b) { return block(a, b); };
-  A_ = block_csc(row_ptr_, col_, free_, n, [&](int k) { return assembled[k] != 0; }, block_of,
-                 position_);
+  A_ = block_csc(
+      row_ptr_, col_, free_, n, [&](int k) { return assembled[k] != 0; }, block_of, position_);
   if (!has_patches_) return;
-  full_ = block_csc(row_ptr_, col_, free_, n, [](int) { return true; }, block_of, full_position_);
+  full_ = block_csc(
+      row_ptr_, col_, free_, n, [](int) { return true; }, block_of, full_position_);
   to_full_.assign(A_.nonZeros(), -1);
   for (std::size_t v = 0; v < position_.size(); ++v)
     if (position_[v] >= 0) to_full_[position_[v]] = full_position_[v];

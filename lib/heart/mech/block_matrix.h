@@ -32,10 +32,10 @@ class BlockPattern {
 // it as blocks. Products use the terms as they are (a few flops per patch entry).
 struct PatchTerms {
   int count = 0;
-  const int* ptr = nullptr;     // term t covers the entries ptr[t] .. ptr[t + 1]
-  const int* node = nullptr;    // per entry, its node
-  const int* blocks = nullptr;  // per term, its size^2 block indices, row by row, one term after
-                                // the other
+  const int* ptr = nullptr;        // term t covers the entries ptr[t] .. ptr[t + 1]
+  const int* node = nullptr;       // per entry, its node
+  const int* blocks = nullptr;     // per term, its size^2 block indices, row by row, one term after
+                                   // the other
   std::vector<Eigen::Vector3d> g;  // per entry
   std::vector<double> s;           // per term
 };
@@ -84,7 +84,6 @@ class BlockMatrix {
   std::vector<int> to_full_;  // per value of A_, its index in full_
   bool has_patches_ = false;
   std::uint64_t id_;
-
 };
 
 }  // namespace heart::mech

@@ -157,7 +157,8 @@ double Solid::viscous_dissipation(const Points& x) const {
   double d = 0;
   for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
     const Eigen::Matrix3d F = deformation_gradient(x, c);
-    const Sym6 dE = to_voigt(0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity())) - strain_n_[c];
+    const Sym6 dE =
+        to_voigt(0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity())) - strain_n_[c];
     d += volume_[c] * viscosity_ * dE.dot(voigt_weights().cwiseProduct(dE));
   }
   return d;
@@ -307,10 +308,9 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
             // Geometric stiffness of S, the element's own U'' / V0 d_a d_b', and the
             // pressure's U' v (a_a a_b' - a_b a_a') with a_a = F^-T g_a.
             const Eigen::Vector3d aa = dvc.col(a) / v, ab = dvc.col(b) / v;
-            Ke.block<3, 3>(3 * a, 3 * b) +=
-                V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3 +
-                d2 * dvc.col(a) * dvc.col(b).transpose() +
-                w * v * (aa * ab.transpose() - ab * aa.transpose());
+            Ke.block<3, 3>(3 * a, 3 * b) += V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3 +
+                                            d2 * dvc.col(a) * dvc.col(b).transpose() +
+                                            w * v * (aa * ab.transpose() - ab * aa.transpose());
           }
       }
     }

@@ -102,8 +102,8 @@ class Solid {
   std::vector<int> patch_ptr_, patch_;
   std::vector<int> cell_ptr_, cells_, cell_slots_;
   mutable std::vector<int> element_blocks_, patch_blocks_;  // cached for the last matrix seen
-  mutable std::uint64_t cached_for_ = 0;
-  mutable int inverted_cell_ = -1;                    // BlockMatrix::pattern_id of the cache
+  mutable std::uint64_t cached_for_ = 0;                    // BlockMatrix::pattern_id of the cache
+  mutable int inverted_cell_ = -1;
   // Per-cell results of the parallel loop of evaluate, kept to avoid reallocating them.
   mutable std::vector<double> cell_energy_;
   mutable std::vector<Eigen::Matrix<double, 12, 1>> cell_force_;

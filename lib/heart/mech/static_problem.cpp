@@ -165,8 +165,7 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
     }
   }
   if (p.fixed_tags.empty() && p.fixed_components.empty() && p.springs.empty())
-    fail_input("{}: nothing holds the body: give 'fixed', 'fixed_components' or 'springs'",
-               source);
+    fail_input("{}: nothing holds the body: give 'fixed', 'fixed_components' or 'springs'", source);
   if (top.has("cavity")) p.cavity_tag = top.integer("cavity", 1, 1000);
   if (top.has("face")) p.face_tag = top.integer("face", 1, 1000);
   const YAML::Node stages = top.node("stages");
@@ -244,8 +243,8 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
         for (int i = 0; i < 3; ++i)
           if (held[i]) cons.fixed[3 * a + i] = 1;
   for (const auto& [tag, k] : p.springs) {
-    const NodeAreas a = node_areas(
-        mesh, tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"));
+    const NodeAreas a =
+        node_areas(mesh, tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"));
     cons.springs.nodes.insert(cons.springs.nodes.end(), a.nodes.begin(), a.nodes.end());
     for (double A : a.area) cons.springs.stiffness.push_back(k * A);
   }

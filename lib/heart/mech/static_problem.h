@@ -41,7 +41,7 @@ struct StaticProblem {
   std::vector<int> fixed_tags;
   std::vector<std::pair<int, std::array<bool, 3>>> fixed_components;  // tag, x y z held
   std::vector<std::pair<int, double>> springs;                        // tag, Pa/m per area
-  int cavity_tag = 0, face_tag = 0;  // 0: none
+  int cavity_tag = 0, face_tag = 0;                                   // 0: none
   std::vector<StaticStage> stages;
   std::vector<std::pair<std::string, Eigen::Vector3d>> probes;  // m
   NewtonOptions newton;

@@ -23,8 +23,8 @@ std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh);
 // boundary conditions given per unit area.
 struct NodeAreas {
   std::vector<int> nodes;
-  std::vector<double> area;                 // m^2
-  std::vector<Eigen::Vector3d> normal;      // unit
+  std::vector<double> area;             // m^2
+  std::vector<Eigen::Vector3d> normal;  // unit
 };
 NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles);
 
