@@ -4,7 +4,8 @@
 # point, 14 load steps). The element share of the volumetric energy is held at K_e = 5 kPa
 # (C/2, the benchmark input's value at K = 10 MPa), so only the nodal constraint changes.
 # A locking-free solid converges to the incompressible answer like 1/K; a locking one keeps
-# stiffening with K. Usage: bench/land2015_bulk.sh [RESOLUTION [K_MPa...]]   (build first)
+# stiffening with K. Usage: [WALL_LAYERS=L] bench/land2015_bulk.sh [RESOLUTION [K_MPa...]]
+# (build first); WALL_LAYERS sets the transmural layers apart from the surface resolution.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 bin="$root/build/tools"
@@ -14,8 +15,10 @@ n=${1:-3}
 shift || true
 moduli=("$@")
 [ ${#moduli[@]} -eq 0 ] && moduli=(0.3 1 3 10 30)
-"$bin/heart-phantom" -q --land-ellipsoid --resolution "$n" -o "$work/e.vtu" --surfaces "$work/s.vtp"
-printf '%-4s %8s %10s %12s %12s %8s\n' N K_MPa fraction endo_z_mm epi_z_mm wall_s
+layers=${WALL_LAYERS:-$n}
+"$bin/heart-phantom" -q --land-ellipsoid --resolution "$n" --wall-layers "$layers" -o "$work/e.vtu" \
+  --surfaces "$work/s.vtp"
+printf '%-4s %6s %8s %10s %12s %12s %8s\n' N layers K_MPa fraction endo_z_mm epi_z_mm wall_s
 for K in "${moduli[@]}"; do
   fraction=$(awk "BEGIN{print 5e-3 / $K}")
   cat > "$work/p.yaml" <<YAML
@@ -32,9 +35,9 @@ YAML
   if /usr/bin/time -f "%e" -o "$work/time" "$bin/heart-simulate" -q --static "$work/p.yaml" \
     --mesh "$work/e.vtu" --surfaces "$work/s.vtp" -o "$work/p.csv" 2> "$work/err"; then
     z() { awk -F, -v k="$1" 'NR==1{for(i=1;i<=NF;i++)if($i==k)c=i} END{print v} {v=$c}' "$work/p.csv"; }
-    printf '%-4s %8s %10s %12.4f %12.4f %8s\n' "$n" "$K" "$fraction" "$(z endo_apex_z_mm)" \
+    printf '%-4s %6s %8s %10s %12.4f %12.4f %8s\n' "$n" "$layers" "$K" "$fraction" "$(z endo_apex_z_mm)" \
       "$(z epi_apex_z_mm)" "$(cat "$work/time")"
   else
-    printf '%-4s %8s %10s %12s %12s %8s\n' "$n" "$K" "$fraction" failed failed "-"
+    printf '%-4s %6s %8s %10s %12s %12s %8s\n' "$n" "$layers" "$K" "$fraction" failed failed "-"
   fi
 done

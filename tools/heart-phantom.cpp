@@ -58,9 +58,9 @@ int main(int argc, char** argv) {
   auto& app = tool.app();
   std::string output, surfaces, beating, slab, voxel = "1", labels_text, volumes_path;
   std::string fibre = "1,0,0";
-  bool land = false;
+  bool land = false, mirrored = false;
   double beam_spacing_mm = 0;
-  int resolution = 1;
+  int resolution = 1, wall_layers = 0;
   double spacing_mm = 0.5, scale = 1, rotate_deg = 0;
   heart::phantom::BeatingSampleOptions o;
   double field_spacing_mm = o.field_spacing / heart::units::mm;
@@ -77,6 +77,10 @@ int main(int argc, char** argv) {
                  "tagged 1 (clamped x = 0), 2 (pressurised z = 0), 3 (the rest)");
   app.add_option("--resolution", resolution, "Land ellipsoid: N layers through the wall")
       ->capture_default_str();
+  app.add_option("--wall-layers", wall_layers,
+                 "Land ellipsoid: transmural layers, if not N (the surface keeps --resolution)");
+  app.add_flag("--mirrored-layers", mirrored,
+               "Land ellipsoid: split the prisms of every other layer the other way");
   app.add_option("--surfaces", surfaces, "Land ellipsoid: surfaces.vtp to write");
   app.add_option("--slab", slab, "Write a slab of LxWxH mm");
   app.add_option("--spacing", spacing_mm, "Slab: grid spacing in mm")->capture_default_str();
@@ -103,7 +107,7 @@ int main(int argc, char** argv) {
     cli::OutputFiles out;
     if (land || beam) {
       if (surfaces.empty()) fail_input("--land-ellipsoid and --land-beam need --surfaces");
-      const auto m = land ? phantom::land_ellipsoid(resolution)
+      const auto m = land ? phantom::land_ellipsoid(resolution, wall_layers, mirrored)
                           : phantom::land_beam(beam_spacing_mm * units::mm);
       io::write_tet_mesh(out.add(output), m.mesh);
       io::write_surface(out.add(surfaces), m.surfaces);

@@ -9,48 +9,50 @@ apex z at 2.8, 3.85 and 10 kPa (the pressures at which ../shared/reference gives
   heart-phantom --land-ellipsoid --resolution 2 -o e.vtu --surfaces s.vtp
   /usr/bin/python3 verification/fenics_land2015_p2.py e.vtu
 
+--stop P ends the load path at P kPa (2.8, 3.85 or 10). --compare D.vtu ... compares heartcal's
+deformed meshes (heart-simulate --static ... --deformed D.vtu, at the same final pressure, on
+this or any other resolution) with the Taylor-Hood displacement at their rest points: the
+relative difference over all nodes, and by height along the endocardium, to tell a local
+error (at the apex, where the probe sits) from a global one.
+
 Needs python3-dolfin (Debian).
 """
-import sys
-
-import re
-import struct
-import zlib
+import argparse
 
 import dolfin as df
 import numpy as np
 
+from heartcal_vtu import read_vtu
 
-def read_vtu(path):
-    """Points (mm) and tetrahedra of a VTK XML file with zlib-compressed appended data, as
-    heartcal writes them (meshio 5.0 stops at their FieldData)."""
-    raw = open(path, "rb").read()
-    head, _, rest = raw.partition(b'<AppendedData encoding="raw">')
-    data = rest[rest.index(b"_") + 1:]
-    header = "<Q" if b'header_type="UInt64"' in head else "<I"
-    hsize = struct.calcsize(header)
-    text = head.decode()
 
-    def array(name, dtype):
-        tag = re.search(r'<DataArray[^>]*Name="%s"[^>]*>' % name, text).group(0)
-        off = int(re.search(r'offset="(\d+)"', tag).group(1))
-        nblocks = struct.unpack_from(header, data, off)[0]
-        sizes = struct.unpack_from(header[0] + header[1] * (3 + nblocks), data, off)[3:]
-        pos, out = off + hsize * (3 + nblocks), b""
-        for n in sizes:
-            out += zlib.decompress(data[pos:pos + n])
-            pos += n
-        return np.frombuffer(out, dtype=dtype)
+def compare(path, u):
+    """heartcal's displacement at its nodes against the Taylor-Hood field u there."""
+    X, _, (d,) = read_vtu(path, ["displacement_mm"])
+    th = np.array([u(x) for x in X])
+    diff = np.linalg.norm(d - th, axis=1)
+    print(f"  {path}: {len(X)} nodes, |u_heartcal - u_TH| over all nodes: "
+          f"{np.linalg.norm(diff) / np.linalg.norm(th) * 100:.2f}% (RMS relative), "
+          f"max {diff.max():.4f} mm at z = {X[diff.argmax(), 2]:.2f} mm")
+    endo = np.abs((X[:, 0]**2 + X[:, 1]**2) / 7.0**2 + X[:, 2]**2 / 17.0**2 - 1) < 1e-6
+    for lo, hi in ((-17.01, -16), (-16, -14), (-14, -10), (-10, -5), (-5, 0), (0, 5.01)):
+        band = endo & (X[:, 2] >= lo) & (X[:, 2] < hi)
+        if band.any():
+            dn = np.linalg.norm(d[band] - th[band], axis=1)
+            print(f"    endocardium z in [{lo:.0f}, {hi:.0f}) mm: {band.sum()} nodes, "
+                  f"|u_TH| {np.linalg.norm(th[band], axis=1).mean():.3f} mm, difference "
+                  f"{dn.mean():.4f} mm mean ({dn.mean() / np.linalg.norm(th[band], axis=1).mean() * 100:.2f}%), "
+                  f"u_z heartcal - TH {np.mean(d[band, 2] - th[band, 2]):+.4f} mm", flush=True)
 
-    points = array("Points", np.float64).reshape(-1, 3)
-    cells = array("connectivity", np.int64).reshape(-1, 4)
-    if 'Name="length_unit"' not in text:
-        raise SystemExit(path + ": no length_unit")
-    return points, cells
+
+args = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+args.add_argument("mesh")
+args.add_argument("--stop", type=float, default=10.0)
+args.add_argument("--compare", nargs="*", default=[])
+args = args.parse_args()
 
 
 df.parameters["form_compiler"]["quadrature_degree"] = 4  # the default for exp(Q) is far higher
-points, cells = read_vtu(sys.argv[1])  # mm, as every heartcal file
+points, cells, _ = read_vtu(args.mesh)  # mm, as every heartcal file
 mesh = df.Mesh()
 ed = df.MeshEditor()
 ed.open(mesh, "tetrahedron", 3, 3)
@@ -111,9 +113,14 @@ epi = np.array([0.0, 0.0, -20.0])
 path = list(np.linspace(0, 2.8, 15)[1:]) + list(np.linspace(2.8, 3.85, 8)[1:]) + list(
     np.linspace(3.85, 10, 25)[1:])
 for P in path:
+    if P > args.stop + 1e-9:
+        break
     pressure.assign(P)
     it, ok = solver.solve()
     uu = w.sub(0, deepcopy=True)
     if any(abs(P - r) < 1e-9 for r in (2.8, 3.85, 10.0)):
         print(f"{P:.2f} kPa: endo apex z {endo[2] + uu(endo)[2]:.4f} mm, "
               f"epi apex z {epi[2] + uu(epi)[2]:.4f} mm ({mesh.num_cells()} tets)", flush=True)
+uu.set_allow_extrapolation(True)  # rest points of a finer mesh lie just outside this one
+for path in args.compare:
+    compare(path, uu)

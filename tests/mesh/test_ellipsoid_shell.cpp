@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <set>
 
 #include "heart/mesh/cavity.h"
 #include "heart/mesh/surface_repair.h"
@@ -9,11 +10,16 @@
 
 using namespace heart;
 
-TEST(EllipsoidShell, ConformingPositiveTetsFillingTheWall) {
+namespace {
+
+phantom::ShellMesh test_shell(bool mirrored) {
   phantom::Shell shell;
   shell.endo = {0.007, 0.017, 0.005};
   shell.epi = {0.010, 0.020, 0.005};
-  const auto m = phantom::ellipsoid_shell(shell, 24, 12, 3);
+  return phantom::ellipsoid_shell(shell, 24, 12, 3, mirrored);
+}
+
+void expect_conforming_positive_tets_filling_the_wall(const phantom::ShellMesh& m) {
   double total = 0;
   for (const auto& t : m.mesh.tets) {
     const double v = signed_volume(m.mesh.points, t);
@@ -38,4 +44,37 @@ TEST(EllipsoidShell, ConformingPositiveTetsFillingTheWall) {
     return cavity_volume(r.cavity, m.mesh.points);
   };
   EXPECT_NEAR(total, cavity_of(m.epi) - cavity_of(m.endo), 1e-12);
+}
+
+std::set<std::pair<int, int>> edges(const phantom::ShellMesh& m) {
+  std::set<std::pair<int, int>> out;
+  for (const auto& t : m.mesh.tets)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) out.insert({std::min(t[a], t[b]), std::max(t[a], t[b])});
+  return out;
+}
+
+}  // namespace
+
+TEST(EllipsoidShell, ConformingPositiveTetsFillingTheWall) {
+  expect_conforming_positive_tets_filling_the_wall(test_shell(false));
+}
+
+TEST(EllipsoidShell, MirroredLayersConformAndTakeTheOtherDiagonals) {
+  const auto plain = test_shell(false), mirrored = test_shell(true);
+  expect_conforming_positive_tets_filling_the_wall(mirrored);
+  // Same points and tet count; layers 0 and 2 split alike, layer 1 on the other diagonal of
+  // every quadrilateral between two points of different layers.
+  ASSERT_EQ(mirrored.mesh.tets.size(), plain.mesh.tets.size());
+  const int per_layer = 1 + 24 * 12;
+  int same = 0, other = 0;
+  const auto e_plain = edges(plain), e_mirrored = edges(mirrored);
+  for (const auto& e : e_mirrored) {
+    const int la = e.first / per_layer, lb = e.second / per_layer;
+    if (la == lb || e.first % per_layer == e.second % per_layer) continue;  // not a diagonal
+    ++(e_plain.count(e) ? same : other);
+    EXPECT_EQ(e_plain.count(e) == 1, std::min(la, lb) != 1) << "layer " << std::min(la, lb);
+  }
+  EXPECT_GT(same, 0);
+  EXPECT_GT(other, 0);
 }

@@ -4,6 +4,7 @@
 
 #include <map>
 
+#include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/mesh/tet_mesh_ops.h"
 #include "heart/phantom/benchmarks.h"
@@ -72,6 +73,17 @@ TEST(LandEllipsoid, TaggedSurfacesAndCount) {
   // Apexes at z = -17 and -20 mm, base at z = 5 mm.
   EXPECT_NEAR(m.mesh.points.row(2).minCoeff(), -20 * mm, 1e-12);
   EXPECT_NEAR(m.mesh.points.row(2).maxCoeff(), 5 * mm, 1e-12);
+}
+
+TEST(LandEllipsoid, WallLayersApartFromTheSurface) {
+  const auto m = phantom::land_ellipsoid(1, 3);
+  EXPECT_EQ(m.mesh.tets.size(), 3 * 60u * 19);
+  std::map<int, int> count;
+  for (double t : m.surfaces.cell_data.at("tag").values) ++count[static_cast<int>(t)];
+  EXPECT_EQ(count[1], 20 + 2 * 20 * 9);  // the surfaces of resolution 1
+  EXPECT_EQ(count[3], count[1]);
+  EXPECT_EQ(count[4], 3 * 2 * 20);  // three layers of quads at the base
+  EXPECT_THROW(phantom::land_ellipsoid(1, -1), InputError);
 }
 
 TEST(LandEllipsoid, ProblemThreeFibresFollowTheLinearHelixRule) {

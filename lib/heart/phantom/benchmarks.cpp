@@ -10,13 +10,14 @@
 
 namespace heart::phantom {
 
-TaggedMesh land_ellipsoid(int n, double endo_angle, double epi_angle) {
+TaggedMesh land_ellipsoid(int n, int layers, bool mirrored, double endo_angle, double epi_angle) {
   using units::mm;
   if (n < 1) fail_input("--resolution must be at least 1");
+  if (layers < 0) fail_input("--wall-layers must be at least 1");
   Shell shell;
   shell.endo = {7 * mm, 17 * mm, 5 * mm};
   shell.epi = {10 * mm, 20 * mm, 5 * mm};
-  ShellMesh s = ellipsoid_shell(shell, 20 * n, 10 * n, n);
+  ShellMesh s = ellipsoid_shell(shell, 20 * n, 10 * n, layers > 0 ? layers : n, mirrored);
   TaggedMesh out;
   out.mesh = std::move(s.mesh);
   out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};

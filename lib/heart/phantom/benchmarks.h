@@ -13,14 +13,18 @@ struct TaggedMesh {
 
 // Land et al. 2015, problems 2 and 3: the truncated ellipsoid (endocardium r_s 7, r_l 17 mm;
 // epicardium r_s 10, r_l 20 mm; base plane z = 5 mm). `resolution` N gives N transmural
-// layers, 20 N cells around and 10 N from apex to base (60 N^2 (20 N - 1) tetrahedra).
+// layers, 20 N cells around and 10 N from apex to base (60 N^2 (20 N - 1) tetrahedra);
+// `layers` > 0 sets the transmural layers apart from the surface resolution (to study the
+// element's behaviour through the wall alone); `mirrored` alternates the prisms' split from
+// layer to layer (ellipsoid_shell).
 // The cell array `fibre` is problem 3's: with the cell centre at (t, u, v) of the ellipsoidal
 // coordinates x = r_s(t) sin u cos v, y = r_s(t) sin u sin v, z = r_l(t) cos u (r_s = 7 + 3t,
 // r_l = 17 + 3t mm, t = 0 endocardium, 1 epicardium), f = cos(a) c + sin(a) m with
 // c = z x r / |z x r| circumferential, m the meridian tangent towards the base and the helix
 // angle a = endo_angle + t (epi_angle - endo_angle): atan2(f.m, f.c) = a, the convention of
 // heart-fibres (positive: right-handed about the apex-to-base axis).
-TaggedMesh land_ellipsoid(int resolution, double endo_angle_deg = 90, double epi_angle_deg = -90);
+TaggedMesh land_ellipsoid(int resolution, int layers = 0, bool mirrored = false,
+                          double endo_angle_deg = 90, double epi_angle_deg = -90);
 
 // Land et al. 2015, problem 1: the beam [0, 10] x [0, 1] x [0, 1] mm as a slab of `spacing`
 // with fibres along x. Surface tags: 1 the clamped face x = 0, 2 the pressurised bottom face

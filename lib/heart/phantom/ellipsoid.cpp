@@ -50,7 +50,7 @@ SurfaceMesh ellipsoid_surface(const TruncatedEllipsoid& e, int nc, int nl) {
   return s;
 }
 
-ShellMesh ellipsoid_shell(const Shell& shell, int nc, int nl, int nt) {
+ShellMesh ellipsoid_shell(const Shell& shell, int nc, int nl, int nt, bool mirrored) {
   if (nt < 1) fail_runtime("a shell needs at least one transmural layer");
   ShellMesh out;
   const int per_layer = 1 + nc * nl;
@@ -70,14 +70,19 @@ ShellMesh ellipsoid_shell(const Shell& shell, int nc, int nl, int nt) {
       int v[6] = {t[0] + j * per_layer,       t[1] + j * per_layer,
                   t[2] + j * per_layer,       t[0] + (j + 1) * per_layer,
                   t[1] + (j + 1) * per_layer, t[2] + (j + 1) * per_layer};
-      // Rotate/mirror the prism so that its smallest vertex is v[0].
+      // Rotate/mirror the prism so that its smallest vertex (in the layer's order) is v[0].
+      const bool reversed = mirrored && j % 2 == 1;
+      int key[6];
+      for (int i = 0; i < 6; ++i)
+        key[i] =
+            reversed ? v[i] - 2 * (v[i] % per_layer) : v[i];  // the order within a layer reversed
       static constexpr int kPerm[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3},
                                           {2, 0, 1, 5, 3, 4}, {3, 5, 4, 0, 2, 1},
                                           {4, 3, 5, 1, 0, 2}, {5, 4, 3, 2, 1, 0}};
-      const int m = static_cast<int>(std::min_element(v, v + 6) - v);
-      int p[6];
-      for (int i = 0; i < 6; ++i) p[i] = v[kPerm[m][i]];
-      if (std::min(p[1], p[5]) < std::min(p[2], p[4])) {
+      const int m = static_cast<int>(std::min_element(key, key + 6) - key);
+      int p[6], k[6];
+      for (int i = 0; i < 6; ++i) p[i] = v[kPerm[m][i]], k[i] = key[kPerm[m][i]];
+      if (std::min(k[1], k[5]) < std::min(k[2], k[4])) {
         out.mesh.tets.push_back({p[0], p[1], p[2], p[5]});
         out.mesh.tets.push_back({p[0], p[1], p[5], p[4]});
       } else {

@@ -32,8 +32,12 @@ struct ShellMesh {
 
 // Tetrahedral mesh of the wall between endo and epi: `transmural` layers of prisms between
 // interpolated ellipsoids, each prism split into three tetrahedra by the lowest-index rule
-// (Dompierre et al. 1999), which keeps neighbouring splits conforming.
-ShellMesh ellipsoid_shell(const Shell& shell, int circumferential, int longitudinal,
-                          int transmural);
+// (Dompierre et al. 1999), which keeps neighbouring splits conforming. Every layer is then
+// split alike, so the tetrahedra lean the same way through the whole wall; `mirrored` splits
+// every other layer with the vertex order within the layer reversed (also conforming: any
+// vertex order is), which takes the other diagonal of every quadrilateral face, so that the
+// tetrahedra lean alternately.
+ShellMesh ellipsoid_shell(const Shell& shell, int circumferential, int longitudinal, int transmural,
+                          bool mirrored = false);
 
 }  // namespace heart::phantom
