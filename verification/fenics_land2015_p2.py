@@ -9,7 +9,8 @@ apex z at 2.8, 3.85 and 10 kPa (the pressures at which ../shared/reference gives
   heart-phantom --land-ellipsoid --resolution 2 -o e.vtu --surfaces s.vtp
   /usr/bin/python3 verification/fenics_land2015_p2.py e.vtu
 
---stop P ends the load path at P kPa (2.8, 3.85 or 10). --compare D.vtu ... compares heartcal's
+--stop P ends the load path at P kPa (2.8, 3.85 or 10); --coarsen K takes K times fewer load
+steps (the 45 steps of the heartcal input by default). --compare D.vtu ... compares heartcal's
 deformed meshes (heart-simulate --static ... --deformed D.vtu, at the same final pressure, on
 this or any other resolution) with the Taylor-Hood displacement at their rest points: the
 relative difference over all nodes, and by height along the endocardium, to tell a local
@@ -48,6 +49,7 @@ args = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 args.add_argument("mesh")
 args.add_argument("--stop", type=float, default=10.0)
 args.add_argument("--compare", nargs="*", default=[])
+args.add_argument("--coarsen", type=int, default=1, help="divide the load steps by this")
 args = args.parse_args()
 
 
@@ -110,8 +112,12 @@ prm["maximum_iterations"] = 30
 
 endo = np.array([0.0, 0.0, -17.0])
 epi = np.array([0.0, 0.0, -20.0])
-path = list(np.linspace(0, 2.8, 15)[1:]) + list(np.linspace(2.8, 3.85, 8)[1:]) + list(
-    np.linspace(3.85, 10, 25)[1:])
+
+def segment(p0, p1, steps):
+    return list(np.linspace(p0, p1, -(-steps // args.coarsen) + 1)[1:])
+
+
+path = segment(0, 2.8, 14) + segment(2.8, 3.85, 7) + segment(3.85, 10, 24)
 for P in path:
     if P > args.stop + 1e-9:
         break
