@@ -1,13 +1,13 @@
 #!/usr/bin/env bash
 # Study: how Land et al. 2015 problem 2's apex depends on the bulk modulus K at one mesh
 # resolution (default 3, 31,860 tetrahedra), at 2.8 kPa (the benchmark's first reference
-# point, 14 load steps). The element share of the volumetric energy is held at K_e = 5 kPa
-# (C/2, the benchmark input's value at K = 10 MPa), so only the nodal constraint changes.
+# point, 14 load steps), the element share of the volumetric energy held (bulk_problem.sh).
 # A locking-free solid converges to the incompressible answer like 1/K; a locking one keeps
 # stiffening with K. Usage: [WALL_LAYERS=L] bench/land2015_bulk.sh [RESOLUTION [K_MPa...]]
 # (build first); WALL_LAYERS sets the transmural layers apart from the surface resolution.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+source "$root/bench/bulk_problem.sh"
 bin="$root/build/tools"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -20,18 +20,8 @@ layers=${WALL_LAYERS:-$n}
   --surfaces "$work/s.vtp"
 printf '%-4s %6s %8s %10s %12s %12s %8s\n' N layers K_MPa fraction endo_z_mm epi_z_mm wall_s
 for K in "${moduli[@]}"; do
-  fraction=$(awk "BEGIN{print 5e-3 / $K}")
-  cat > "$work/p.yaml" <<YAML
-material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}
-volume: {treatment: nodal, K: $K MPa, element_fraction: $fraction}
-fixed: [4]
-cavity: 1
-stages:
-  - {steps: 14, cavity_pressure: 2.8 kPa}
-probes:
-  endo_apex: [0, 0, -17]
-  epi_apex: [0, 0, -20]
-YAML
+  fraction=$(bulk_problem "$work/p.yaml" "$K" "{steps: 14, cavity_pressure: 2.8 kPa}" \
+    "probes:" "  endo_apex: [0, 0, -17]" "  epi_apex: [0, 0, -20]")
   if /usr/bin/time -f "%e" -o "$work/time" "$bin/heart-simulate" -q --static "$work/p.yaml" \
     --mesh "$work/e.vtu" --surfaces "$work/s.vtp" -o "$work/p.csv" 2> "$work/err"; then
     z() { awk -F, -v k="$1" 'NR==1{for(i=1;i<=NF;i++)if($i==k)c=i} END{print v} {v=$c}' "$work/p.csv"; }

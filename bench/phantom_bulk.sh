@@ -3,13 +3,14 @@
 # The biventricular phantom meshed at CELLS tetrahedra (default 20,000, the sample's), its LV
 # inflated statically to 2 kPa with the base fixed, isotropic Guccione C = 10 kPa (problem 2's
 # material), for each bulk modulus K (MPa; default 1 3 10 30), the element share of the
-# volumetric energy held at K_e = 5 kPa as in bench/land2015_bulk.sh. Prints the wall time per
+# volumetric energy held (bulk_problem.sh). Prints the wall time per
 # K, then how much the displacement field changes from one K to the next: a locking-free solid
 # changes like 1/K (by a third from one factor of 3 to the next), a locking one does not settle.
 # Usage: bench/phantom_bulk.sh [CELLS [K_MPa...]]   (build first; the comparison needs
 # python3-numpy)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
+source "$root/bench/bulk_problem.sh"
 bin="$root/build/tools"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
@@ -22,15 +23,7 @@ moduli=("$@")
   --surfaces "$work/surfaces.vtp"
 deformed=()
 for K in "${moduli[@]}"; do
-  fraction=$(awk "BEGIN{print 5e-3 / $K}")
-  cat > "$work/p.yaml" <<YAML
-material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}
-volume: {treatment: nodal, K: $K MPa, element_fraction: $fraction}
-fixed: [4]
-cavity: 1
-stages:
-  - {steps: 10, cavity_pressure: 2 kPa}
-YAML
+  bulk_problem "$work/p.yaml" "$K" "{steps: 10, cavity_pressure: 2 kPa}" > /dev/null
   /usr/bin/time -f "%e" -o "$work/time" "$bin/heart-simulate" -q --static "$work/p.yaml" \
     --mesh "$work/mesh.vtu" --surfaces "$work/surfaces.vtp" -o "$work/p.csv" \
     --deformed "$work/K$K.vtu"
