@@ -125,8 +125,10 @@ for P in path:
     it, ok = solver.solve()
     uu = w.sub(0, deepcopy=True)
     if any(abs(P - r) < 1e-9 for r in (2.8, 3.85, 10.0)):
+        # The apex's sideways drift too: a symmetric solution keeps it near 0.
         print(f"{P:.2f} kPa: endo apex z {endo[2] + uu(endo)[2]:.4f} mm, "
-              f"epi apex z {epi[2] + uu(epi)[2]:.4f} mm ({mesh.num_cells()} tets)", flush=True)
+              f"epi apex z {epi[2] + uu(epi)[2]:.4f} mm ({mesh.num_cells()} tets); "
+              f"endo apex x, y {uu(endo)[0]:.2e}, {uu(endo)[1]:.2e} mm", flush=True)
 uu.set_allow_extrapolation(True)  # rest points of a finer mesh lie just outside this one
 for path in args.compare:
     compare(path, uu)
