@@ -73,9 +73,8 @@ ShellMesh ellipsoid_shell(const Shell& shell, int nc, int nl, int nt, bool mirro
       // Rotate/mirror the prism so that its smallest vertex (in the layer's order) is v[0].
       const bool reversed = mirrored && j % 2 == 1;
       int key[6];
-      for (int i = 0; i < 6; ++i)
-        key[i] =
-            reversed ? v[i] - 2 * (v[i] % per_layer) : v[i];  // the order within a layer reversed
+      // Mirrored: the order within a layer reversed, the order of the layers kept.
+      for (int i = 0; i < 6; ++i) key[i] = reversed ? v[i] - 2 * (v[i] % per_layer) : v[i];
       static constexpr int kPerm[6][6] = {{0, 1, 2, 3, 4, 5}, {1, 2, 0, 4, 5, 3},
                                           {2, 0, 1, 5, 3, 4}, {3, 5, 4, 0, 2, 1},
                                           {4, 3, 5, 1, 0, 2}, {5, 4, 3, 2, 1, 0}};
