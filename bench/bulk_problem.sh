@@ -4,6 +4,12 @@
 # nodal-pressure solid at bulk modulus K and its element share held at K_e = 5 kPa (C/2, the
 # benchmark input's value at K = 10 MPa), so that only the nodal constraint changes with K.
 # STAGE is the one load stage; LINEs are appended (probes). Prints the element fraction.
+# Sourcing it also sets bin (the built tools, from $root) and work (a scratch folder removed
+# on exit).
+bin="$root/build/tools"
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+
 bulk_problem() {
   local file=$1 K=$2 stage=$3 fraction
   shift 3

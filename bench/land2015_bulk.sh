@@ -7,10 +7,7 @@
 # (build first); WALL_LAYERS sets the transmural layers apart from the surface resolution.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-source "$root/bench/bulk_problem.sh"
-bin="$root/build/tools"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$root/bench/bulk_problem.sh"  # also sets bin and work
 n=${1:-3}
 shift || true
 moduli=("$@")

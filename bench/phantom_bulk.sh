@@ -10,10 +10,7 @@
 # python3-numpy)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-source "$root/bench/bulk_problem.sh"
-bin="$root/build/tools"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+source "$root/bench/bulk_problem.sh"  # also sets bin and work
 cells=${1:-20000}
 shift || true
 moduli=("$@")
