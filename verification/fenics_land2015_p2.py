@@ -38,10 +38,10 @@ def compare(path, u):
     for lo, hi in ((-17.01, -16), (-16, -14), (-14, -10), (-10, -5), (-5, 0), (0, 5.01)):
         band = endo & (X[:, 2] >= lo) & (X[:, 2] < hi)
         if band.any():
-            dn = np.linalg.norm(d[band] - th[band], axis=1)
+            dn = np.linalg.norm(d[band] - th[band], axis=1).mean()
+            un = np.linalg.norm(th[band], axis=1).mean()
             print(f"    endocardium z in [{lo:.0f}, {hi:.0f}) mm: {band.sum()} nodes, "
-                  f"|u_TH| {np.linalg.norm(th[band], axis=1).mean():.3f} mm, difference "
-                  f"{dn.mean():.4f} mm mean ({dn.mean() / np.linalg.norm(th[band], axis=1).mean() * 100:.2f}%), "
+                  f"|u_TH| {un:.3f} mm, difference {dn:.4f} mm mean ({dn / un * 100:.2f}%), "
                   f"u_z heartcal - TH {np.mean(d[band, 2] - th[band, 2]):+.4f} mm", flush=True)
 
 
@@ -130,5 +130,5 @@ for P in path:
               f"epi apex z {epi[2] + uu(epi)[2]:.4f} mm ({mesh.num_cells()} tets); "
               f"endo apex x, y {uu(endo)[0]:.2e}, {uu(endo)[1]:.2e} mm", flush=True)
 uu.set_allow_extrapolation(True)  # rest points of a finer mesh lie just outside this one
-for path in args.compare:
-    compare(path, uu)
+for deformed in args.compare:
+    compare(deformed, uu)
