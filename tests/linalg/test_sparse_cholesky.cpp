@@ -1,3 +1,4 @@
+#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include "heart/core/error.h"
@@ -28,6 +29,18 @@ TEST(SparseCholesky, SolvesAndRefactorisesOnOnePattern) {
     const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1, 1);
     EXPECT_LT((solver.solve(A * x) - x).norm(), 1e-9 * x.norm());
   }
+}
+
+TEST(SparseCholesky, LeavesBlasOnOneThreadOutsideFactorisations) {
+  using GetThreads = int (*)();
+  const auto get = reinterpret_cast<GetThreads>(dlsym(RTLD_DEFAULT, "openblas_get_num_threads"));
+  ASSERT_NE(get, nullptr) << "not OpenBLAS: " << blas_library();
+  SparseCholesky solver;
+  EXPECT_EQ(get(), 1);
+  solver.factorize(laplacian(300));
+  EXPECT_EQ(get(), 1);
+  EXPECT_FALSE(solver.try_factorize(laplacian(300, -3)));
+  EXPECT_EQ(get(), 1);
 }
 
 TEST(SparseCholesky, IndefiniteMatrixFailsClearly) {

@@ -3,6 +3,7 @@
 #include <dlfcn.h>
 
 #include "heart/core/error.h"
+#include "heart/core/parallel.h"
 
 extern "C" void dgemm_(const char*, const char*, const int*, const int*, const int*, const double*,
                        const double*, const int*, const double*, const int*, const double*, double*,
@@ -10,23 +11,45 @@ extern "C" void dgemm_(const char*, const char*, const int*, const int*, const i
 
 namespace heart {
 
+void set_blas_threads(int n) {
+  using SetThreads = void (*)(int);
+  static const auto set =
+      reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set) set(n);
+}
+
+namespace {
+// BLAS on thread_count() threads for the life of the object, then back to one.
+struct ParallelBlas {
+  ParallelBlas() { set_blas_threads(thread_count()); }
+  ~ParallelBlas() { set_blas_threads(1); }
+  ParallelBlas(const ParallelBlas&) = delete;
+  ParallelBlas& operator=(const ParallelBlas&) = delete;
+};
+}  // namespace
+
+SparseCholesky::SparseCholesky() {
+  llt_.cholmod().print = 0;
+  set_blas_threads(1);
+}
+
 void SparseCholesky::analyze(const Eigen::SparseMatrix<double>& A) {
   llt_.analyzePattern(A);
   analyzed_ = true;
 }
 
 void SparseCholesky::factorize(const Eigen::SparseMatrix<double>& A) {
-  if (!analyzed_) analyze(A);
-  llt_.setShift(0);
-  llt_.factorize(A);
-  if (llt_.info() != Eigen::Success)
+  if (!try_factorize(A))
     fail_runtime("CHOLMOD factorisation failed: the matrix is not positive definite");
 }
 
 bool SparseCholesky::try_factorize(const Eigen::SparseMatrix<double>& A, double shift) {
   if (!analyzed_) analyze(A);
   llt_.setShift(shift);
-  llt_.factorize(A);
+  {
+    const ParallelBlas blas;
+    llt_.factorize(A);
+  }
   return llt_.info() == Eigen::Success;
 }
 

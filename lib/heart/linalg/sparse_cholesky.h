@@ -14,7 +14,7 @@ class SparseCholesky {
  public:
   // CHOLMOD's own messages are silenced: a matrix that is not positive definite is reported
   // through try_factorize or a RuntimeError.
-  SparseCholesky() { llt_.cholmod().print = 0; }
+  SparseCholesky();
   void analyze(const Eigen::SparseMatrix<double>& A);
   // RuntimeError if A is not positive definite.
   void factorize(const Eigen::SparseMatrix<double>& A);
@@ -47,6 +47,13 @@ class SparseLU {
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu_;
   bool analyzed_ = false;
 };
+
+// OpenBLAS's worker threads spin (sched_yield) for a while after every call they serve, taking
+// the cores from the assembly's threads and from other jobs. BLAS therefore runs on one
+// thread, and on thread_count() threads only inside a Cholesky factorisation, whose dense
+// supernodal updates gain from them (triangular solves gain little). A no-op when the BLAS in
+// the process is not OpenBLAS.
+void set_blas_threads(int n);
 
 // The shared library that provides BLAS's dgemm in this process (for checking that CHOLMOD
 // runs on OpenBLAS rather than the reference BLAS).
