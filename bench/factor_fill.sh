@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Benchmark: the Cholesky factor's nonzeros and flops of plain P1, heartcal's nodal-pressure
+# solid and a mixed u-p element, on the phantom meshed at about 20k, 40k and 80k tetrahedra
+# (or the targets given): what a formulation without the 2-ring coupling would save in each
+# factorisation. Usage: bench/factor_fill.sh [TARGET...]   (build first)
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+"$root/build/tools/heart-phantom" -q -o "$work/phantom.mha"
+targets=("$@")
+[ ${#targets[@]} -eq 0 ] && targets=(20000 40000 80000)
+for target in "${targets[@]}"; do
+  "$root/build/tools/heart-mesh" -q "$work/phantom.mha" --target-cells "$target" \
+    -o "$work/mesh.vtu" --surfaces "$work/surfaces.vtp"
+  "$root/build/bench/factor_fill" "$work/mesh.vtu"
+done
