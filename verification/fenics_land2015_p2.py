@@ -10,7 +10,7 @@ apex z at 2.8, 3.85 and 10 kPa (the pressures at which ../shared/reference gives
   /usr/bin/python3 verification/fenics_land2015_p2.py e.vtu
 
 --stop P ends the load path at P kPa (2.8, 3.85 or 10); --coarsen K takes K times fewer load
-steps (the 45 steps of the heartcal input by default). --compare D.vtu ... compares heartcal's
+steps (45 by default). --compare D.vtu ... compares heartcal's
 deformed meshes (heart-simulate --static ... --deformed D.vtu, at the same final pressure, on
 this or any other resolution) with the Taylor-Hood displacement at their rest points: the
 relative difference over all nodes, and by height along the endocardium, to tell a local

@@ -11,12 +11,14 @@ material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}
 volume: {treatment: nodal, K: 10 MPa, element_fraction: 0.0005}
 fixed: [4]
 cavity: 1
-# The load path in 45 steps, stopping exactly at 2.8 and 3.85 kPa, where the reference gives
-# Taylor-Hood values on the way up.
+# The load path in 12 steps (cut automatically where Newton needs it), stopping exactly at 2.8
+# and 3.85 kPa, where the reference gives Taylor-Hood values on the way up. The answer does
+# not depend on the steps (45 steps gave the same apexes to 10 digits at resolution 3); more
+# steps only draw the path finer, at more cost.
 stages:
-  - {steps: 14, cavity_pressure: 2.8 kPa}
-  - {steps: 7, cavity_pressure: 3.85 kPa}
-  - {steps: 24, cavity_pressure: 10 kPa}
+  - {steps: 4, cavity_pressure: 2.8 kPa}
+  - {steps: 2, cavity_pressure: 3.85 kPa}
+  - {steps: 6, cavity_pressure: 10 kPa}
 probes:
   endo_apex: [0, 0, -17]
   epi_apex: [0, 0, -20]
