@@ -41,6 +41,9 @@ TEST(SparseCholesky, LeavesBlasOnOneThreadOutsideFactorisations) {
   EXPECT_EQ(get(), 1);
   EXPECT_FALSE(solver.try_factorize(laplacian(300, -3)));
   EXPECT_EQ(get(), 1);
+  SparseLU lu;
+  lu.factorize(laplacian(300));
+  EXPECT_EQ(get(), 1);
 }
 
 TEST(SparseCholesky, IndefiniteMatrixFailsClearly) {

@@ -60,7 +60,10 @@ void SparseLU::analyze(const Eigen::SparseMatrix<double>& A) {
 
 void SparseLU::factorize(const Eigen::SparseMatrix<double>& A) {
   if (!analyzed_) analyze(A);
-  lu_.factorize(A);
+  {
+    const ParallelBlas blas;
+    lu_.factorize(A);
+  }
   if (lu_.info() != Eigen::Success) fail_runtime("UMFPACK factorisation failed: singular matrix");
 }
 
