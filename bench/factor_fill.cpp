@@ -1,41 +1,56 @@
 // Prints the Cholesky factor's size and flops (CHOLMOD's symbolic analysis, the ordering it
 // picks) for three tangent patterns on one tetrahedral mesh, all nodes free:
-//  - plain P1: 3 displacement dofs per node, coupled over each node's 1-ring;
-//  - nodal pressure (heartcal's solid): the same dofs, coupled over 2-rings (each node's
-//    volume gradient spans its patch);
+//  - plain P1: the solid's tangent with the element volume treatment (1-ring);
+//  - nodal pressure (heartcal's solid): the solid's tangent with the nodal treatment, its
+//    patch terms included (2-ring);
 //  - mixed u-p (a P1-P1 or MINI element with nodal pressure unknowns, bubbles condensed):
-//    4 dofs per node over the 1-ring. Its matrix is a saddle point, which needs LDL' or LU;
-//    the LL' figures are the lower bound of that cost.
+//    plain P1's node graph with 4 dofs per node. Its matrix is a saddle point, which needs
+//    LDL' or LU; the LL' figures are the lower bound of that cost.
 // Usage: factor_fill mesh.vtu   (run by bench/factor_fill.sh)
 #include <cstdio>
-#include <set>
+#include <memory>
 #include <vector>
 
 #include "heart/io/vtk_files.h"
 #include "heart/linalg/sparse_cholesky.h"
+#include "heart/mech/solid.h"
 
 namespace {
 
-using Graph = std::vector<std::set<int>>;
+using namespace heart;
 
-// The scalar pattern with `dofs` unknowns per node of the node graph, and a dominant diagonal
-// (the analysis only reads the pattern; the values keep Eigen's wrapper content).
-Eigen::SparseMatrix<double> expand(const Graph& g, int dofs) {
+// The tangent of the solid at rest, as the solver assembles and factorises it.
+Eigen::SparseMatrix<double> solid_tangent(const TetMesh& mesh, mech::VolumeTreatment volume) {
+  const mech::Solid solid(
+      mesh, std::make_shared<mech::MooneyRivlin>(1e3, 1e3),
+      std::vector<Eigen::Matrix3d>(mesh.tets.size(), Eigen::Matrix3d::Identity()), {volume, 1e6});
+  mech::BlockPattern pattern(solid.nodes());
+  solid.add_pattern(pattern);
+  mech::BlockMatrix K(std::move(pattern), std::vector<char>(3 * mesh.points.cols(), 0));
+  solid.evaluate(mesh.points, nullptr, &K);
+  return K.matrix();
+}
+
+// A matrix on 3 dofs per node re-expanded to `dofs` per node on the same node graph, with a
+// dominant diagonal (the analysis reads only the pattern).
+Eigen::SparseMatrix<double> per_node(const Eigen::SparseMatrix<double>& A3, int dofs) {
   std::vector<Eigen::Triplet<double>> t;
-  for (int a = 0; a < static_cast<int>(g.size()); ++a)
-    for (int b : g[a])
+  for (int col = 0; col < A3.outerSize(); col += 3)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A3, col); it; ++it) {
+      if (it.row() % 3) continue;  // one entry per node pair
+      const int a = static_cast<int>(it.row()) / 3, b = col / 3;
       for (int i = 0; i < dofs; ++i)
         for (int j = 0; j < dofs; ++j)
           t.emplace_back(dofs * a + i, dofs * b + j, a == b && i == j ? 1e3 : 1e-3);
-  const auto n = static_cast<Eigen::Index>(dofs * g.size());
+    }
+  const Eigen::Index n = A3.rows() / 3 * dofs;
   Eigen::SparseMatrix<double> A(n, n);
   A.setFromTriplets(t.begin(), t.end());
   return A;
 }
 
-void report(const char* name, const Graph& g, int dofs) {
-  const Eigen::SparseMatrix<double> A = expand(g, dofs);
-  heart::SparseCholesky llt;
+void report(const char* name, const Eigen::SparseMatrix<double>& A) {
+  SparseCholesky llt;
   llt.analyze(A);
   std::printf("%-15s %9ld %12.3g %12.3g %12.3g\n", name, static_cast<long>(A.rows()),
               static_cast<double>(A.nonZeros()), llt.factor_nonzeros(), llt.factor_flops());
@@ -49,20 +64,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    const heart::TetMesh mesh = heart::io::read_tet_mesh(argv[1]);
-    const auto nn = static_cast<std::size_t>(mesh.points.cols());
-    Graph ring1(nn), ring2(nn);
-    for (const auto& t : mesh.tets)
-      for (int a : t)
-        for (int b : t) ring1[a].insert(b);
-    // Node n's volume couples its whole patch (ring1[n]) with itself.
-    for (std::size_t n = 0; n < nn; ++n)
-      for (int a : ring1[n]) ring2[a].insert(ring1[n].begin(), ring1[n].end());
-    std::printf("%zu tetrahedra, %zu nodes\n", mesh.tets.size(), nn);
+    const TetMesh mesh = io::read_tet_mesh(argv[1]);
+    std::printf("%zu tetrahedra, %ld nodes\n", mesh.tets.size(),
+                static_cast<long>(mesh.points.cols()));
     std::printf("%-15s %9s %12s %12s %12s\n", "pattern", "unknowns", "A_nnz", "L_nnz", "flops");
-    report("plain_P1", ring1, 3);
-    report("nodal_pressure", ring2, 3);
-    report("mixed_u_p", ring1, 4);
+    const Eigen::SparseMatrix<double> p1 = solid_tangent(mesh, mech::VolumeTreatment::element);
+    report("plain_P1", p1);
+    report("nodal_pressure", solid_tangent(mesh, mech::VolumeTreatment::nodal));
+    report("mixed_u_p", per_node(p1, 4));
   } catch (const std::exception& e) {
     std::fprintf(stderr, "factor_fill: %s\n", e.what());
     return 2;
