@@ -3,9 +3,9 @@
 # The biventricular phantom meshed at CELLS tetrahedra (default 20,000, the sample's), its LV
 # inflated statically to 2 kPa with the base fixed, isotropic Guccione C = 10 kPa (problem 2's
 # material), for each bulk modulus K (MPa; default 1 3 10 30), the element share of the
-# volumetric energy held (bulk_problem.sh). Prints the wall time per
-# K, then how much the displacement field changes from one K to the next: a locking-free solid
-# changes like 1/K (by a third from one factor of 3 to the next), a locking one does not settle.
+# volumetric energy held (bulk_problem.sh). Prints the wall time per K, then how much the
+# displacement field changes from one K to the next: a locking-free solid changes like 1/K (by
+# a third from one factor of 3 to the next), a locking one does not settle.
 # Usage: bench/phantom_bulk.sh [CELLS [K_MPa...]]   (build first; the comparison needs
 # python3-numpy)
 set -euo pipefail
