@@ -25,9 +25,11 @@ add_library(heart STATIC
   mech/block_matrix.cpp
   mech/material.cpp
   mech/solid.cpp
+  mech/quadratic_solid.cpp
   mech/static_problem.cpp
   mech/mechanics.cpp
   mesh/cavity.cpp
+  mesh/quadratic_mesh.cpp
   mesh/heart_mesher.cpp
   mesh/heart_surfaces.cpp
   mesh/label_preprocess.cpp

@@ -9,7 +9,10 @@
 
 #include "heart/core/units.h"
 #include "heart/mech/mechanics.h"
+#include "heart/mech/quadratic_solid.h"
 #include "heart/mech/solid.h"
+#include "heart/mesh/quadratic_mesh.h"
+#include "heart/mesh/tet_mesh_ops.h"
 #include "heart/mesh/surface_repair.h"
 #include "heart/phantom/benchmarks.h"
 
@@ -281,4 +284,82 @@ TEST(Solid, SpringAndDashpotTangentsInADynamicStep) {
   const double c = 0.5 + 0.01 * n;
   EXPECT_LT(((with - without).segment<3>(3 * n) - c / in.dt * (x.col(n) - in.x_n.col(n))).norm(),
             1e-9 * c / in.dt * (x.col(n) - in.x_n.col(n)).norm());
+}
+
+// The quadratic tetrahedron (P2 with a mean dilatation per cell).
+namespace {
+
+struct QuadraticFixture {
+  TetMesh linear = phantom::slab({2e-3, 1e-3, 1e-3}, 0.5e-3, {1, 0, 0});
+  QuadraticMesh mesh = quadratic_mesh(linear);
+  Constraints constraints;
+  QuadraticFixture() {
+    constraints.fixed.assign(3 * mesh.points.cols(), 0);
+    for (int d = 0; d < 9; ++d) constraints.fixed[d] = 1;
+  }
+  // The slab's boundary without its top face z = max: a cavity with one opening.
+  Cavity open_box() const {
+    std::vector<Triangle> faces;
+    const double top = linear.points.row(2).maxCoeff();
+    for (const auto& f : boundary_faces(linear)) {
+      bool on_top = true;
+      for (int a : f.tri) on_top = on_top && linear.points(2, a) > top - 1e-12;
+      if (!on_top) faces.push_back(f.tri);
+    }
+    return quadratic_cavity(repair_surface(linear.points, faces, 0, "box").cavity, mesh);
+  }
+};
+
+std::vector<Eigen::Matrix3d> frames(std::size_t n) {
+  std::vector<Eigen::Matrix3d> f(n);
+  for (std::size_t c = 0; c < n; ++c)
+    f[c] = Eigen::AngleAxisd(0.3 + 0.01 * c, Eigen::Vector3d(1, 1, 0).normalized())
+               .toRotationMatrix()
+               .transpose();
+  return f;
+}
+
+}  // namespace
+
+TEST(QuadraticSolid, ForcesAndTangentMatchFiniteDifferences) {
+  QuadraticFixture fx;
+  const std::size_t nc = fx.mesh.cells.size();
+  QuadraticSolid solid(fx.mesh, std::make_shared<Guccione>(2e3, 8, 2, 4), frames(nc), 2e5);
+  solid.set_active_tension(std::vector<double>(nc, 3e3));
+  {
+    Mechanics problem(solid, fx.constraints, {}, {});
+    check(problem, perturbed(fx.mesh.points, 4e-5, 3), 1.0);
+  }
+  // With a pressure on the quadratic cavity (its volume's Hessian, rings included).
+  Mechanics problem(solid, fx.constraints, {CavityLoad{fx.open_box(), {0, 4e3}}}, {});
+  EXPECT_TRUE(problem.conservative());
+  check(problem, perturbed(fx.mesh.points, 4e-5, 5), 0.8);
+}
+
+TEST(QuadraticSolid, HomogeneousDeformationMatchesTheLinearElement) {
+  // A homogeneous F is exact on both elements, and the mean dilatation is then J itself: the
+  // energies agree with plain P1's.
+  QuadraticFixture fx;
+  Eigen::Matrix3d F;
+  F << 1.1, 0.05, 0.02, -0.03, 0.95, 0.04, 0.01, 0.02, 1.02;
+  const auto law = std::make_shared<MooneyRivlin>(3e3, 1e3);
+  const QuadraticSolid quadratic(fx.mesh, law, {}, 1e5);
+  const Solid linear(fx.linear, law, {}, {VolumeTreatment::element, 1e5});
+  const double Eq = quadratic.evaluate(F * fx.mesh.points, nullptr, nullptr);
+  const double El = linear.evaluate(F * fx.linear.points, nullptr, nullptr);
+  EXPECT_NEAR(Eq, El, 1e-12 * std::abs(El));
+  // The reference state is stress free: no force anywhere.
+  Eigen::VectorXd f = Eigen::VectorXd::Zero(3 * fx.mesh.points.cols());
+  quadratic.evaluate(fx.mesh.points, &f, nullptr);
+  EXPECT_LT(f.norm(), 1e-15);
+}
+
+TEST(QuadraticSolid, ReportsTheInvertedCell) {
+  QuadraticFixture fx;
+  const QuadraticSolid solid(fx.mesh, std::make_shared<MooneyRivlin>(3e3, 1e3), {}, 1e5);
+  Points x = fx.mesh.points;
+  const int edge = fx.mesh.cells[5][4];  // push an edge node of cell 5 far through its cell
+  x.col(edge) += 3 * (fx.mesh.points.col(fx.mesh.cells[5][2]) - x.col(edge));
+  EXPECT_FALSE(std::isfinite(solid.evaluate(x, nullptr, nullptr)));
+  EXPECT_GE(solid.inverted_cell(), 0);
 }

@@ -3,7 +3,12 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Dense>
+
 #include "heart/mesh/cavity.h"
+#include "heart/mesh/quadratic_mesh.h"
+#include "heart/mesh/tet_mesh_ops.h"
+#include "heart/phantom/benchmarks.h"
 #include "heart/mesh/surface_repair.h"
 #include "heart/phantom/ellipsoid.h"
 #include "support/test_support.h"
@@ -138,4 +143,64 @@ TEST(CavityVolume, HessianMatchesFiniteDifferencesOfGradient) {
   }
   EXPECT_LT((H - fd).norm() / H.norm(), 1e-6);
   EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
+}
+
+TEST(CavityVolume, QuadraticSurfaceIsExactUnderAQuadraticMap) {
+  // A box's boundary, open at its top face z = Lz, on quadratic triangles; the map
+  // phi = (x + a x^2, y + b x y, z) is quadratic, so the 6-node surface and the fan closing
+  // the (planar, curved) opening are exact, and so is the volume, int det(grad phi).
+  const double Lx = 2e-3, Ly = 1e-3, Lz = 1e-3, a = 150, b = -120;
+  const TetMesh box = phantom::slab({Lx, Ly, Lz}, 0.5e-3, {1, 0, 0});
+  const QuadraticMesh q = quadratic_mesh(box);
+  std::vector<Triangle> faces;
+  for (const auto& f : boundary_faces(box)) {
+    bool top = true;
+    for (int v : f.tri) top = top && box.points(2, v) > Lz - 1e-12;
+    if (!top) faces.push_back(f.tri);
+  }
+  const Cavity linear = repair_surface(box.points, faces, 0, "box").cavity;
+  ASSERT_EQ(linear.rings.size(), 1u);
+  const Cavity quadratic = quadratic_cavity(linear, q);
+  Points x = q.points;
+  for (Eigen::Index n = 0; n < x.cols(); ++n) {
+    const double X = q.points(0, n), Y = q.points(1, n);
+    x(0, n) = X + a * X * X;
+    x(1, n) = Y + b * X * Y;
+  }
+  const double exact =
+      Ly * Lz * (Lx + (2 * a + b) * Lx * Lx / 2 + 2 * a * b * Lx * Lx * Lx / 3);
+  EXPECT_NEAR(cavity_volume(quadratic, x), exact, 1e-12 * exact);
+  EXPECT_NEAR(cavity_volume(quadratic, q.points), Lx * Ly * Lz, 1e-12 * exact);
+  // The linear surface through the vertices alone misses the curvature.
+  EXPECT_GT(std::abs(cavity_volume(linear, x.leftCols(q.vertices)) - exact), 1e-4 * exact);
+}
+
+TEST(CavityVolume, QuadraticGradientAndHessianMatchFiniteDifferences) {
+  const TetMesh box = phantom::slab({2e-3, 1e-3, 1e-3}, 0.5e-3, {1, 0, 0});
+  const QuadraticMesh q = quadratic_mesh(box);
+  std::vector<Triangle> faces;
+  for (const auto& f : boundary_faces(box))
+    if (box.points(2, f.tri[0]) + box.points(2, f.tri[1]) + box.points(2, f.tri[2]) < 3e-3 - 1e-12)
+      faces.push_back(f.tri);
+  const Cavity cav = quadratic_cavity(repair_surface(box.points, faces, 0, "box").cavity, q);
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-5e-5, 5e-5);
+  Points x = q.points;
+  for (Eigen::Index i = 0; i < x.size(); ++i) x.data()[i] += u(rng);
+  const Eigen::VectorXd g = cavity_volume_gradient(cav, x);
+  const Eigen::MatrixXd H(cavity_volume_hessian(cav, x));
+  EXPECT_LT((H - H.transpose()).norm(), 1e-12 * H.norm());
+  const double h = 1e-8;
+  double gerr = 0, herr = 0;
+  for (Eigen::Index d = 0; d < x.size(); ++d) {
+    Points xp = x, xm = x;
+    xp.data()[d] += h;
+    xm.data()[d] -= h;
+    gerr = std::max(gerr, std::abs((cavity_volume(cav, xp) - cavity_volume(cav, xm)) / (2 * h) - g[d]));
+    const Eigen::VectorXd col =
+        (cavity_volume_gradient(cav, xp) - cavity_volume_gradient(cav, xm)) / (2 * h);
+    herr = std::max(herr, (col - H.col(d)).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(gerr, 1e-6 * g.cwiseAbs().maxCoeff());
+  EXPECT_LT(herr, 1e-6 * H.cwiseAbs().maxCoeff());
 }

@@ -132,9 +132,7 @@ struct Coupled {
     int inversions = 0, first_cell = -1;
     auto inverted_note = [&]() -> std::string {
       if (inversions == 0) return "";
-      const TetMesh& m = mech.solid().mesh();
-      Eigen::Vector3d c = Eigen::Vector3d::Zero();
-      for (int a : m.tets[first_cell]) c += m.points.col(a) / (4 * units::mm);
+      const Eigen::Vector3d c = mech.solid().cell_centre(first_cell) / units::mm;
       return fmt::format(
           "; {} trial states inverted an element (first cell {} at ({:.1f}, "
           "{:.1f}, {:.1f}) mm)",

@@ -22,15 +22,30 @@ Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& u) {
   return m;
 }
 
-BlockMatrix make_matrix(const Solid& solid, const std::vector<char>& fixed,
+BlockMatrix make_matrix(const SolidBody& solid, const std::vector<char>& fixed,
                         const std::vector<CavityLoad>& cavities,
                         const std::vector<FaceLoad>& faces) {
   BlockPattern pattern(solid.nodes());
   solid.add_pattern(pattern);
   for (const auto& c : cavities) {
-    for (const auto& t : c.cavity.triangles) pattern.couple_all(t.data(), 3);
-    // A ring's barycentre couples every node of the ring with every other one.
-    for (const auto& r : c.cavity.rings) pattern.couple_all(r.data(), static_cast<int>(r.size()));
+    const Cavity& cav = c.cavity;
+    for (std::size_t i = 0; i < cav.triangles.size(); ++i) {
+      const auto& t = cav.triangles[i];
+      if (cav.quadratic()) {
+        const auto& e = cav.edge_nodes[i];
+        const int nodes[6] = {t[0], t[1], t[2], e[0], e[1], e[2]};
+        pattern.couple_all(nodes, 6);
+      } else {
+        pattern.couple_all(t.data(), 3);
+      }
+    }
+    // A ring's barycentre couples every node of the ring (and its edge nodes) with the others.
+    for (std::size_t r = 0; r < cav.rings.size(); ++r) {
+      std::vector<int> nodes = cav.rings[r];
+      if (cav.quadratic())
+        nodes.insert(nodes.end(), cav.ring_edge_nodes[r].begin(), cav.ring_edge_nodes[r].end());
+      pattern.couple_all(nodes.data(), static_cast<int>(nodes.size()));
+    }
   }
   for (const auto& f : faces)
     for (const auto& t : f.triangles) pattern.couple_all(t.data(), 3);
@@ -39,7 +54,7 @@ BlockMatrix make_matrix(const Solid& solid, const std::vector<char>& fixed,
 
 }  // namespace
 
-Mechanics::Mechanics(const Solid& solid, Constraints constraints, std::vector<CavityLoad> cavities,
+Mechanics::Mechanics(const SolidBody& solid, Constraints constraints, std::vector<CavityLoad> cavities,
                      std::vector<FaceLoad> faces)
     : solid_(solid),
       constraints_(std::move(constraints)),
@@ -127,7 +142,7 @@ double Mechanics::boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatri
   const auto& s = constraints_.springs;
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
     const int n = s.nodes[i];
-    const Eigen::Vector3d d = x.col(n) - solid_.mesh().points.col(n);
+    const Eigen::Vector3d d = x.col(n) - solid_.reference().col(n);
     energy += 0.5 * s.stiffness[i] * d.squaredNorm();
     if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
     if (K) K->add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
@@ -136,7 +151,7 @@ double Mechanics::boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatri
   for (std::size_t i = 0; i < contact.nodes.size(); ++i) {
     const int n = contact.nodes[i];
     const Eigen::Vector3d& nv = contact.normals[i];
-    const double d = (x.col(n) - solid_.mesh().points.col(n)).dot(nv) - contact.gap[i];
+    const double d = (x.col(n) - solid_.reference().col(n)).dot(nv) - contact.gap[i];
     if (d <= 0) continue;
     energy += 0.5 * contact.stiffness[i] * d * d;
     if (R) R->segment<3>(3 * n) += contact.stiffness[i] * d * nv;
@@ -317,7 +332,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
 double StaticSolver::load_scale() {
   if (load_scale_ < 0) {
     Eigen::VectorXd R;
-    const Points& X = problem_.solid().mesh().points;
+    const Points& X = problem_.solid().reference();
     problem_.evaluate(X, 0.0, &R, false);
     const double r0 = problem_.matrix().restrict(R).norm();
     problem_.evaluate(X, 1.0, &R, false);

@@ -17,6 +17,7 @@
 
 #include "heart/linalg/sparse_cholesky.h"
 #include "heart/mech/solid.h"
+#include "heart/mech/solid_body.h"
 #include "heart/mesh/cavity.h"
 
 namespace heart::mech {
@@ -122,7 +123,7 @@ struct SolverTotals {
 
 class Mechanics {
  public:
-  Mechanics(const Solid& solid, Constraints constraints, std::vector<CavityLoad> cavities,
+  Mechanics(const SolidBody& solid, Constraints constraints, std::vector<CavityLoad> cavities,
             std::vector<FaceLoad> faces);
 
   // Total potential energy (the face loads, not conservative, are left out) at lambda, with the
@@ -136,13 +137,13 @@ class Mechanics {
   bool symmetric() const { return faces_.empty(); }
   // The energy is exact (no active fibre stress law without one): the line search may use it.
   bool conservative() const { return symmetric() && solid_.conservative(); }
-  const Solid& solid() const { return solid_; }
+  const SolidBody& solid() const { return solid_; }
   // The energy stored in the springs and the contact penalty at x.
   double boundary_energy(const Points& x) const { return boundary_terms(x, nullptr, nullptr); }
 
  private:
   double boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatrix* K) const;
-  const Solid& solid_;
+  const SolidBody& solid_;
   Constraints constraints_;
   std::vector<CavityLoad> cavities_;
   std::vector<FaceLoad> faces_;

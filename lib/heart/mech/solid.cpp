@@ -98,6 +98,10 @@ void Solid::set_active_tension(std::vector<double> Ta) {
   active_ = std::move(Ta);
 }
 
+Eigen::Vector3d Solid::cell_centre(int cell) const {
+  return cell_positions(mesh_.points, mesh_.tets[cell]).rowwise().mean();
+}
+
 Eigen::Matrix3d Solid::deformation_gradient(const Points& x, std::size_t c) const {
   return cell_positions(x, mesh_.tets[c]) * grad_[c];
 }

@@ -20,6 +20,7 @@
 
 #include "heart/mech/block_matrix.h"
 #include "heart/mech/material.h"
+#include "heart/mech/solid_body.h"
 #include "heart/mesh/mesh.h"
 
 namespace heart::mech {
@@ -49,7 +50,7 @@ struct SolidOptions {
 // InputError naming `source` for a missing array or a zero fibre.
 std::vector<Eigen::Matrix3d> fibre_frames(const TetMesh& mesh, const std::string& source);
 
-class Solid {
+class Solid final : public SolidBody {
  public:
   // frames: per cell, rows fibre, sheet, normal (needed by laws with needs_frame() and for the
   // active stress). InputError for an inverted or degenerate element.
@@ -57,22 +58,18 @@ class Solid {
         std::vector<Eigen::Matrix3d> frames, const SolidOptions& options);
 
   const TetMesh& mesh() const { return mesh_; }
-  int nodes() const { return static_cast<int>(mesh_.points.cols()); }
-  void add_pattern(BlockPattern& pattern) const;
-
-  // Energy of the deformed positions x (3 x N); +inf if an element inverts or the law overflows.
-  // With force and/or K: adds dPi/dx (3N) and d2Pi/dx2 (on a pattern that add_pattern made).
-  // active_scale multiplies the cells' active tension.
+  int nodes() const override { return static_cast<int>(mesh_.points.cols()); }
+  const Points& reference() const override { return mesh_.points; }
+  void add_pattern(BlockPattern& pattern) const override;
   double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
-                  double active_scale = 1) const;
-  // After an evaluate that returned +inf: the lowest-numbered inverted cell, or -1 if no cell
-  // inverted (the law overflowed).
-  int inverted_cell() const { return inverted_cell_; }
+                  double active_scale = 1) const override;
+  int inverted_cell() const override { return inverted_cell_; }
+  Eigen::Vector3d cell_centre(int cell) const override;
 
   void set_active_tension(std::vector<double> Ta);  // per cell, Pa
   // nullptr for none; the law must outlive the solid's use of it.
   void set_fibre_stress(const FibreStress* law);
-  bool conservative() const { return fibre_stress_ == nullptr; }
+  bool conservative() const override { return fibre_stress_ == nullptr; }
   // Kelvin-Voigt matrix viscosity over one backward Euler step from x_n: the second
   // Piola-Kirchhoff stress eta (E - E_n)/dt, the potential eta/(2 dt) |E - E_n|^2. eta = 0: none.
   void set_viscosity(double eta, double dt, const Points& x_n);

@@ -2,6 +2,9 @@
 
 #include <Eigen/Geometry>
 
+#include "heart/core/error.h"
+#include "heart/mesh/quadratic_mesh.h"
+
 namespace heart {
 namespace {
 
@@ -38,9 +41,183 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return m;
 }
 
+
+// Quadratic surfaces. Nodes are numbered in an extended set: the mesh's nodes, then one
+// barycentre per ring (N + r). A patch's node is a point or the midpoint of two of them.
+struct PatchNode {
+  int a, b;  // the midpoint of a and b (a == b: the point itself)
+};
+using Patch = std::array<PatchNode, 6>;  // vertices 0 1 2, edges 01 12 20
+
+template <class F>
+void for_each_quadratic_patch(const Cavity& c, int N, F&& f) {
+  for (std::size_t i = 0; i < c.triangles.size(); ++i) {
+    const auto& t = c.triangles[i];
+    const auto& e = c.edge_nodes[i];
+    f(Patch{PatchNode{t[0], t[0]}, {t[1], t[1]}, {t[2], t[2]}, {e[0], e[0]}, {e[1], e[1]},
+            {e[2], e[2]}});
+  }
+  for (std::size_t r = 0; r < c.rings.size(); ++r) {
+    const auto& ring = c.rings[r];
+    const int n = static_cast<int>(ring.size()), C = N + static_cast<int>(r);
+    for (int k = 0; k < n; ++k) {
+      const int q1 = ring[(k + 1) % n], q0 = ring[k], m = c.ring_edge_nodes[r][k];
+      f(Patch{PatchNode{q1, q1}, {q0, q0}, {C, C}, {m, m}, {q0, C}, {C, q1}});
+    }
+  }
+}
+
+// The 6-point rule of Dunavant (1985), degree 4, on the reference triangle (weights sum to 1/2).
+struct TrianglePoint {
+  double xi, eta, w;
+};
+constexpr TrianglePoint kRule[6] = {
+    {0.445948490915965, 0.445948490915965, 0.5 * 0.223381589678011},
+    {0.445948490915965, 0.108103018168070, 0.5 * 0.223381589678011},
+    {0.108103018168070, 0.445948490915965, 0.5 * 0.223381589678011},
+    {0.091576213509771, 0.091576213509771, 0.5 * 0.109951743655322},
+    {0.091576213509771, 0.816847572980459, 0.5 * 0.109951743655322},
+    {0.816847572980459, 0.091576213509771, 0.5 * 0.109951743655322}};
+
+// Quadratic triangle shape functions and their xi, eta derivatives at a point.
+void shape6(double xi, double eta, double N[6], double Nx[6], double Ne[6]) {
+  const double l0 = 1 - xi - eta, l1 = xi, l2 = eta;
+  N[0] = l0 * (2 * l0 - 1), N[1] = l1 * (2 * l1 - 1), N[2] = l2 * (2 * l2 - 1);
+  N[3] = 4 * l0 * l1, N[4] = 4 * l1 * l2, N[5] = 4 * l2 * l0;
+  // dl0 = (-1, -1), dl1 = (1, 0), dl2 = (0, 1).
+  Nx[0] = -(4 * l0 - 1), Nx[1] = 4 * l1 - 1, Nx[2] = 0;
+  Nx[3] = 4 * (l0 - l1), Nx[4] = 4 * l2, Nx[5] = -4 * l2;
+  Ne[0] = -(4 * l0 - 1), Ne[1] = 0, Ne[2] = 4 * l2 - 1;
+  Ne[3] = -4 * l1, Ne[4] = 4 * l1, Ne[5] = 4 * (l0 - l2);
+}
+
+// The extended positions: the nodes, then the ring barycentres.
+Points extended_positions(const Cavity& c, const Points& x) {
+  Points X(3, x.cols() + static_cast<Eigen::Index>(c.rings.size()));
+  X.leftCols(x.cols()) = x;
+  const auto C = barycentres(c, x);
+  for (std::size_t r = 0; r < C.size(); ++r) X.col(x.cols() + r) = C[r];
+  return X;
+}
+
+// Maps a 3 (N + R) gradient or matrix on the extended set back to the nodes: P (3(N+R) x 3N).
+Eigen::SparseMatrix<double> extension(const Cavity& c, Eigen::Index N) {
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index i = 0; i < 3 * N; ++i) t.emplace_back(i, i, 1.0);
+  for (std::size_t r = 0; r < c.rings.size(); ++r) {
+    const double w = 1.0 / static_cast<double>(c.rings[r].size());
+    for (int v : c.rings[r])
+      for (int k = 0; k < 3; ++k) t.emplace_back(3 * (N + r) + k, 3 * v + k, w);
+  }
+  Eigen::SparseMatrix<double> P(3 * (N + static_cast<Eigen::Index>(c.rings.size())), 3 * N);
+  P.setFromTriplets(t.begin(), t.end());
+  return P;
+}
+
+// One pass over the closed quadratic surface: at each rule point, f(w, N, Nx, Ne, x, t1, t2,
+// patch) with x and its tangents t1 = dx/dxi, t2 = dx/deta.
+template <class F>
+void for_each_quadratic_point(const Cavity& c, const Points& X, Eigen::Index N, F&& f) {
+  for_each_quadratic_patch(c, static_cast<int>(N), [&](const Patch& p) {
+    Eigen::Matrix<double, 3, 6> P;
+    for (int a = 0; a < 6; ++a) P.col(a) = 0.5 * (X.col(p[a].a) + X.col(p[a].b));
+    for (const auto& q : kRule) {
+      double Nv[6], Nx[6], Ne[6];
+      shape6(q.xi, q.eta, Nv, Nx, Ne);
+      const Eigen::Vector3d x = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Nv);
+      const Eigen::Vector3d t1 = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Nx);
+      const Eigen::Vector3d t2 = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Ne);
+      f(q.w, Nv, Nx, Ne, x, t1, t2, p);
+    }
+  });
+}
+
+double quadratic_volume(const Cavity& c, const Points& x) {
+  Points X = extended_positions(c, x);
+  X.colwise() -= Eigen::Vector3d(x.col(c.triangles.empty() ? 0 : c.triangles[0][0]));
+  double V = 0;
+  for_each_quadratic_point(c, X, x.cols(),
+                           [&](double w, const double*, const double*, const double*,
+                               const Eigen::Vector3d& p, const Eigen::Vector3d& t1,
+                               const Eigen::Vector3d& t2, const Patch&) {
+                             V += w / 3 * p.dot(t1.cross(t2));
+                           });
+  return V;
+}
+
+Eigen::VectorXd quadratic_gradient(const Cavity& c, const Points& x) {
+  const Eigen::Index N = x.cols();
+  const Points X = extended_positions(c, x);
+  Eigen::VectorXd g = Eigen::VectorXd::Zero(X.size());
+  for_each_quadratic_point(
+      c, X, N,
+      [&](double w, const double* Nv, const double* Nx, const double* Ne, const Eigen::Vector3d& p,
+          const Eigen::Vector3d& t1, const Eigen::Vector3d& t2, const Patch& patch) {
+        const Eigen::Vector3d n = t1.cross(t2), a = t2.cross(p), b = p.cross(t1);
+        for (int k = 0; k < 6; ++k) {
+          const Eigen::Vector3d d = w / 3 * (Nv[k] * n + Nx[k] * a + Ne[k] * b);
+          g.segment<3>(3 * patch[k].a) += 0.5 * d;
+          g.segment<3>(3 * patch[k].b) += 0.5 * d;
+        }
+      });
+  return extension(c, N).transpose() * g;
+}
+
+Eigen::SparseMatrix<double> quadratic_hessian(const Cavity& c, const Points& x) {
+  const Eigen::Index N = x.cols();
+  const Points X = extended_positions(c, x);
+  std::vector<Eigen::Triplet<double>> trip;
+  for_each_quadratic_point(
+      c, X, N,
+      [&](double w, const double* Nv, const double* Nx, const double* Ne, const Eigen::Vector3d& p,
+          const Eigen::Vector3d& t1, const Eigen::Vector3d& t2, const Patch& patch) {
+        // The second derivative of [x, t1, t2] / 3 in the nodes k (rows) and l (columns).
+        const Eigen::Matrix3d S1 = skew(t1), S2 = skew(t2), Sx = skew(p);
+        for (int k = 0; k < 6; ++k)
+          for (int l = 0; l < 6; ++l) {
+            const Eigen::Matrix3d H =
+                w / 3 *
+                ((Nx[k] * Nv[l] - Nv[k] * Nx[l]) * S2 + (Nv[k] * Ne[l] - Ne[k] * Nv[l]) * S1 +
+                 (Ne[k] * Nx[l] - Nx[k] * Ne[l]) * Sx);
+            for (int ka : {patch[k].a, patch[k].b})
+              for (int la : {patch[l].a, patch[l].b})
+                for (int r = 0; r < 3; ++r)
+                  for (int s = 0; s < 3; ++s)
+                    trip.emplace_back(3 * ka + r, 3 * la + s, 0.25 * H(r, s));
+          }
+      });
+  Eigen::SparseMatrix<double> He(X.size(), X.size());
+  He.setFromTriplets(trip.begin(), trip.end());
+  const Eigen::SparseMatrix<double> P = extension(c, N);
+  return Eigen::SparseMatrix<double>(P.transpose() * He * P);
+}
 }  // namespace
 
+Cavity quadratic_cavity(const Cavity& linear, const QuadraticMesh& mesh) {
+  Cavity q = linear;
+  q.edge_nodes.clear();
+  for (const auto& t : linear.triangles) {
+    const QuadraticTriangle e = mesh.triangle(t);
+    if (e[3] < 0 || e[4] < 0 || e[5] < 0)
+      fail_input("a cavity triangle ({}, {}, {}) is not on the mesh's cells", t[0], t[1], t[2]);
+    q.edge_nodes.push_back({e[3], e[4], e[5]});
+  }
+  q.ring_edge_nodes.clear();
+  for (const auto& ring : linear.rings) {
+    std::vector<int> m;
+    for (std::size_t k = 0; k < ring.size(); ++k) {
+      const int node = mesh.edge_node(ring[k], ring[(k + 1) % ring.size()]);
+      if (node < 0) fail_input("a ring edge ({}, {}) is not on the mesh's cells", ring[k],
+                               ring[(k + 1) % ring.size()]);
+      m.push_back(node);
+    }
+    q.ring_edge_nodes.push_back(std::move(m));
+  }
+  return q;
+}
+
 double cavity_volume(const Cavity& cavity, const Points& x) {
+  if (cavity.quadratic()) return quadratic_volume(cavity, x);
   const auto C = barycentres(cavity, x);
   // Relative to a point near the surface: the sum is translation invariant for a closed
   // surface, and this keeps round-off small far from the origin.
@@ -57,6 +234,7 @@ double cavity_volume(const Cavity& cavity, const Points& x) {
 }
 
 Eigen::VectorXd cavity_volume_gradient(const Cavity& cavity, const Points& x) {
+  if (cavity.quadratic()) return quadratic_gradient(cavity, x);
   const auto C = barycentres(cavity, x);
   auto pos = [&](int v) -> Eigen::Vector3d {
     return v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1];
@@ -83,6 +261,7 @@ Eigen::VectorXd cavity_volume_gradient(const Cavity& cavity, const Points& x) {
 }
 
 Eigen::SparseMatrix<double> cavity_volume_hessian(const Cavity& cavity, const Points& x) {
+  if (cavity.quadratic()) return quadratic_hessian(cavity, x);
   const auto C = barycentres(cavity, x);
   auto pos = [&](int v) -> Eigen::Vector3d {
     return v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1];

@@ -22,7 +22,19 @@ namespace heart {
 struct Cavity {
   std::vector<Triangle> triangles;      // indices into the point array; normals out of the cavity
   std::vector<std::vector<int>> rings;  // ordered closed loops (first node not repeated)
+  // Quadratic (6-node) surfaces, as quadratic tetrahedra have them; empty for linear ones. Per
+  // triangle its edge nodes (ab, bc, ca), and per ring, the node of each ring edge Q_k -> Q_k+1.
+  // The rings are closed by quadratic fan triangles with straight spokes to the barycentre of
+  // the ring's vertices Q_k; V = 1/3 sum of the integrals of x . n dA over the closed surface,
+  // by a rule exact for it (degree 4).
+  std::vector<std::array<int, 3>> edge_nodes;
+  std::vector<std::vector<int>> ring_edge_nodes;
+  bool quadratic() const { return !edge_nodes.empty(); }
 };
+
+// The quadratic version of a linear cavity on `mesh`'s vertices (edge nodes from the mesh).
+struct QuadraticMesh;
+Cavity quadratic_cavity(const Cavity& linear, const QuadraticMesh& mesh);
 
 double cavity_volume(const Cavity& cavity, const Points& x);
 

@@ -1,0 +1,31 @@
+#pragma once
+// What the mechanics problem (heart/mech/mechanics.h) needs of a solid: its nodes and their
+// reference positions, the tangent's pattern, and the energy with its forces and tangent.
+// Implemented by the linear tetrahedron (heart/mech/solid.h) and the quadratic one
+// (heart/mech/quadratic_solid.h).
+#include <Eigen/Core>
+
+#include "heart/mech/block_matrix.h"
+#include "heart/mesh/mesh.h"
+
+namespace heart::mech {
+
+class SolidBody {
+ public:
+  virtual ~SolidBody() = default;
+  virtual int nodes() const = 0;
+  virtual const Points& reference() const = 0;  // 3 x nodes(), m
+  virtual void add_pattern(BlockPattern& pattern) const = 0;
+  // Energy of the deformed positions x (3 x nodes()); +inf if an element inverts or the law
+  // overflows. With force and/or K: adds dPi/dx and d2Pi/dx2 (on a pattern that add_pattern
+  // made). active_scale multiplies the cells' active tension.
+  virtual double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
+                          double active_scale = 1) const = 0;
+  // The energy is exact (the line search may use it).
+  virtual bool conservative() const = 0;
+  // After an evaluate that returned +inf: the lowest-numbered inverted cell, or -1.
+  virtual int inverted_cell() const = 0;
+  virtual Eigen::Vector3d cell_centre(int cell) const = 0;  // reference barycentre, m
+};
+
+}  // namespace heart::mech
