@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Benchmark: Land et al. 2015 problem 2 (passive inflation to 10 kPa, 45 load steps) with
-# heart-simulate --static at ellipsoid resolutions N (default 1 2 3 4: 1,140, 9,360, 31,860
-# and 75,840 tetrahedra). Prints per run: wall time and peak memory (/usr/bin/time), Newton
+# Benchmark: Land et al. 2015 problem 2 (passive inflation to 10 kPa, the benchmark input's 12
+# load steps) with heart-simulate --static at ellipsoid resolutions N (default 1 2 3 4: 1,140,
+# 9,360, 31,860 and 75,840 tetrahedra). ELEMENT=quadratic runs the quadratic-cell input
+# (land2015_p2_quadratic.yaml) instead of the linear one. Prints per run: wall time and peak memory (/usr/bin/time), Newton
 # iterations, factorisations, CG iterations on reused factors, time in assembly and in linear
 # solves, the Cholesky factor's nonzeros, the endocardial apex z; and, for the fill, the
 # factor of the plain-P1 pattern.
@@ -13,6 +14,7 @@ trap 'rm -rf "$work"' EXIT
 levels=("$@")
 [ ${#levels[@]} -eq 0 ] && levels=(1 2 3 4)
 problem="$root/samples/verification/land2015_p2.yaml"
+[ "${ELEMENT:-linear}" = quadratic ] && problem="$root/samples/verification/land2015_p2_quadratic.yaml"
 # The plain-P1 factor size, from one tiny load step (its analysis is all that is needed).
 cat > "$work/plain1.yaml" <<'YAML'
 material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}

@@ -331,9 +331,16 @@ TEST(QuadraticSolid, ForcesAndTangentMatchFiniteDifferences) {
     check(problem, perturbed(fx.mesh.points, 4e-5, 3), 1.0);
   }
   // With a pressure on the quadratic cavity (its volume's Hessian, rings included).
-  Mechanics problem(solid, fx.constraints, {CavityLoad{fx.open_box(), {0, 4e3}}}, {});
-  EXPECT_TRUE(problem.conservative());
-  check(problem, perturbed(fx.mesh.points, 4e-5, 5), 0.8);
+  {
+    Mechanics problem(solid, fx.constraints, {CavityLoad{fx.open_box(), {0, 4e3}}}, {});
+    EXPECT_TRUE(problem.conservative());
+    check(problem, perturbed(fx.mesh.points, 4e-5, 5), 0.8);
+  }
+  // A follower pressure on the same faces taken as an open face (not symmetric).
+  const Cavity box = fx.open_box();
+  Mechanics problem(solid, fx.constraints, {}, {FaceLoad{box.triangles, {0, 3e3}, box.edge_nodes}});
+  EXPECT_FALSE(problem.symmetric());
+  check(problem, perturbed(fx.mesh.points, 4e-5, 7), 0.8);
 }
 
 TEST(QuadraticSolid, HomogeneousDeformationMatchesTheLinearElement) {

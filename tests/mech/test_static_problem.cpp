@@ -2,6 +2,8 @@
 // problem 2 as a regression test of the whole static path (mesh, tags, cavity, Newton).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/mech/static_problem.h"
@@ -49,6 +51,8 @@ TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
   expect_refused(std::string(kP2).replace(bad.find("nodal"), 5, "hexes"), "expected one of");
   expect_refused(std::string(kP2).replace(bad.find("cavity: 1\n"), 10, ""), "needs 'cavity'");
   expect_refused("material: [", "malformed YAML");
+  expect_refused(std::string(kP2) + "element: quadratic\n", "takes 'volume: {treatment: element}'");
+  expect_refused(std::string(kP2) + "element: cubic\n", "expected one of");
 }
 
 TEST(StaticProblem, LandProblem2CoarseRegression) {
@@ -62,6 +66,24 @@ TEST(StaticProblem, LandProblem2CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("endo_apex_z_mm").back(), -25.634, 0.002);
   EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -28.012, 0.002);
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
+}
+
+TEST(StaticProblem, LandProblem2QuadraticCoarseRegression) {
+  // The quadratic-cell input at resolution 1: regression values of this mesh. The finer
+  // meshes' convergence to Taylor-Hood is in the README.
+  const auto land = phantom::land_ellipsoid(1);
+  const StaticResult r = run_static_problem(
+      read_static_problem(HEART_SOURCE_DIR
+                          "/samples/verification/land2015_p2_quadratic.yaml"),
+      land.mesh, land.surfaces, "land");
+  const auto endo = r.path.numbers("endo_apex_z_mm"), p = r.path.numbers("cavity_pressure_kPa");
+  EXPECT_NEAR(endo.back(), -27.002, 0.002);
+  EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -28.518, 0.002);
+  EXPECT_NEAR(p.back(), 10, 1e-9);
+  EXPECT_EQ(r.x.cols(), land.mesh.points.cols());  // the vertices only
+  const auto at = std::find_if(p.begin(), p.end(), [](double v) { return std::abs(v - 2.8) < 1e-9; });
+  ASSERT_NE(at, p.end());
+  EXPECT_NEAR(endo[at - p.begin()], -21.672, 0.002);
 }
 
 TEST(StaticProblem, LandProblem1CoarseRegression) {

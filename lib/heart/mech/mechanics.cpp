@@ -9,6 +9,7 @@
 
 #include "heart/core/error.h"
 #include "heart/core/stopwatch.h"
+#include "heart/mesh/quadratic_triangle.h"
 #include "heart/mesh/tet_mesh_ops.h"
 
 namespace heart::mech {
@@ -48,8 +49,45 @@ BlockMatrix make_matrix(const SolidBody& solid, const std::vector<char>& fixed,
     }
   }
   for (const auto& f : faces)
-    for (const auto& t : f.triangles) pattern.couple_all(t.data(), 3);
+    for (std::size_t i = 0; i < f.triangles.size(); ++i) {
+      const auto& t = f.triangles[i];
+      if (f.edge_nodes.empty()) {
+        pattern.couple_all(t.data(), 3);
+      } else {
+        const auto& e = f.edge_nodes[i];
+        const int nodes[6] = {t[0], t[1], t[2], e[0], e[1], e[2]};
+        pattern.couple_all(nodes, 6);
+      }
+    }
   return BlockMatrix(std::move(pattern), fixed);
+}
+
+// The follower pressure on quadratic faces: R_a += p int N_a (x_xi x x_eta) dxi deta, and
+// its tangent p int N_a (dN_b/dxi (-[x_eta]x) + dN_b/deta [x_xi]x).
+void add_quadratic_face_load(const FaceLoad& f, double p, const Points& x, Eigen::VectorXd* R,
+                             BlockMatrix* K) {
+  for (std::size_t i = 0; i < f.triangles.size(); ++i) {
+    const auto& t = f.triangles[i];
+    const auto& e = f.edge_nodes[i];
+    const int nodes[6] = {t[0], t[1], t[2], e[0], e[1], e[2]};
+    Eigen::Matrix<double, 3, 6> P;
+    for (int a = 0; a < 6; ++a) P.col(a) = x.col(nodes[a]);
+    for (const auto& q : kTriangleRule4) {
+      double N[6], Nx[6], Ne[6];
+      quadratic_triangle_shape(q.xi, q.eta, N, Nx, Ne);
+      const Eigen::Vector3d t1 = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Nx);
+      const Eigen::Vector3d t2 = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Ne);
+      const Eigen::Vector3d n = t1.cross(t2);
+      if (R)
+        for (int a = 0; a < 6; ++a) R->segment<3>(3 * nodes[a]) += p * q.w * N[a] * n;
+      if (K) {
+        const Eigen::Matrix3d S1 = cross_matrix(t1), S2 = cross_matrix(t2);
+        for (int a = 0; a < 6; ++a)
+          for (int b = 0; b < 6; ++b)
+            K->add(nodes[a], nodes[b], p * q.w * N[a] * (Nx[b] * -S2 + Ne[b] * S1));
+      }
+    }
+  }
 }
 
 }  // namespace
@@ -98,6 +136,10 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
   for (const auto& f : faces_) {
     const double p = f.pressure.at(lambda);
     if (p == 0) continue;
+    if (!f.edge_nodes.empty()) {
+      add_quadratic_face_load(f, p, x, R, tangent ? &K_ : nullptr);
+      continue;
+    }
     for (const auto& t : f.triangles) {
       const Eigen::Vector3d x0 = x.col(t[0]), x1 = x.col(t[1]), x2 = x.col(t[2]);
       const Eigen::Vector3d A = 0.5 * (x1 - x0).cross(x2 - x0);

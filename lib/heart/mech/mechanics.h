@@ -51,6 +51,9 @@ struct LowRankTerm {
 struct FaceLoad {
   std::vector<Triangle> triangles;  // outward normals
   Ramp pressure;                    // Pa
+  // Quadratic faces (6-node triangles): per triangle its edge nodes (ab, bc, ca); the nodal
+  // forces -p int N_a n dA by the degree-4 rule. Empty for linear faces.
+  std::vector<std::array<int, 3>> edge_nodes;
 };
 
 // Springs to the reference positions, and dashpots beside them (a Robin condition) that act

@@ -21,8 +21,6 @@ constexpr double kA = 0.5854101966249685, kB = 0.1381966011250105;
 // Cells evaluated between two scatters: bounds the per-cell buffers (30 x 30 tangents).
 constexpr std::size_t kChunk = 4096;
 
-using Mat30 = Eigen::Matrix<double, 30, 30>;
-using Vec30 = Eigen::Matrix<double, 30, 1>;
 using Grads = Eigen::Matrix<double, 10, 3>;  // rows: gradients of the 10 shape functions
 
 // Shape function gradients at quadrature point q from the barycentric gradients g (rows).
@@ -104,8 +102,11 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
   static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
   inverted_cell_ = -1;
   std::vector<double> energy(nc, 0.0);
-  std::vector<Vec30> fe(force ? std::min(nc, kChunk) : 0);
-  std::vector<Mat30> Ke(K ? std::min(nc, kChunk) : 0);
+  // Kept between calls: allocating them afresh costs page faults on every evaluation.
+  auto& fe = cell_force_;
+  auto& Ke = cell_tangent_;
+  if (force) fe.resize(std::min(nc, kChunk));
+  if (K) Ke.resize(std::min(nc, kChunk));
   std::atomic<bool> invalid{false};
   for (std::size_t first = 0; first < nc; first += kChunk) {
     const std::size_t last = std::min(nc, first + kChunk);

@@ -52,6 +52,11 @@ class QuadraticSolid final : public SolidBody {
   mutable std::vector<int> blocks_;                // per cell, its 100 block indices
   mutable std::uint64_t cached_for_ = 0;
   mutable int inverted_cell_ = -1;
+  // Per-cell forces and tangents of one chunk of cells, between evaluation and scatter.
+  using Vec30 = Eigen::Matrix<double, 30, 1>;
+  using Mat30 = Eigen::Matrix<double, 30, 30>;
+  mutable std::vector<Vec30> cell_force_;
+  mutable std::vector<Mat30> cell_tangent_;
 };
 
 }  // namespace heart::mech

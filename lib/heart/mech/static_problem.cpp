@@ -6,12 +6,15 @@
 #include <Eigen/Dense>
 
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <set>
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/files.h"
+#include "heart/mech/quadratic_solid.h"
+#include "heart/mesh/quadratic_mesh.h"
 #include "heart/mesh/surface_repair.h"
 #include "heart/mesh/tet_mesh_ops.h"
 
@@ -132,6 +135,14 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
     p.bulk_modulus = v.quantity("K", "kPa", 1e-6, 1e9);
     p.element_fraction = v.quantity("element_fraction", "1", 0, 1, 0.0);
   }
+  if (top.has("element")) {
+    p.quadratic = top.text("element", {"linear", "quadratic"}) == "quadratic";
+    if (p.quadratic && p.treatment != VolumeTreatment::element)
+      fail_input("{}: 'element: quadratic' takes 'volume: {{treatment: element}}' (one mean "
+                 "dilatation per cell)", source);
+    if (p.quadratic && p.element_fraction != 0)
+      fail_input("{}: 'volume.element_fraction' belongs to the nodal treatment", source);
+  }
   if (top.has("fixed"))
     for (const auto& t : top.node("fixed")) p.fixed_tags.push_back(t.as<int>());
   auto list = [&](const char* key) {
@@ -204,6 +215,8 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
   if (p.face_tag == 0)
     for (const auto& s : p.stages)
       if (s.face_pressure != 0) fail_input("{}: a face pressure needs 'face' (a tag)", source);
+  if (p.quadratic && !p.springs.empty())
+    fail_input("{}: 'springs' are not available with 'element: quadratic'", source);
   return p;
 }
 
@@ -229,17 +242,38 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     frames = fibre_frames(mesh, source);
   else
     frames.assign(mesh.tets.size(), Eigen::Matrix3d::Identity());
-  Solid solid(mesh, law, frames, {p.treatment, p.bulk_modulus, p.element_fraction});
-  if (active) solid.set_active_tension(std::vector<double>(mesh.tets.size(), 1.0));
+  // The solid, and the nodes of a surface triangle on it (with the edge nodes when quadratic).
+  std::optional<QuadraticMesh> quadratic;
+  std::unique_ptr<SolidBody> solid;
+  const std::vector<double> unit_tension(mesh.tets.size(), 1.0);
+  if (p.quadratic) {
+    quadratic = quadratic_mesh(mesh);
+    auto q = std::make_unique<QuadraticSolid>(*quadratic, law, frames, p.bulk_modulus);
+    if (active) q->set_active_tension(unit_tension);
+    solid = std::move(q);
+  } else {
+    auto l = std::make_unique<Solid>(mesh, law, frames,
+                                     SolidOptions{p.treatment, p.bulk_modulus, p.element_fraction});
+    if (active) l->set_active_tension(unit_tension);
+    solid = std::move(l);
+  }
+  auto triangle_nodes = [&](const Triangle& t) {
+    std::vector<int> nodes(t.begin(), t.end());
+    if (quadratic) {
+      const QuadraticTriangle q = quadratic->triangle(t);
+      nodes.assign(q.begin(), q.end());
+    }
+    return nodes;
+  };
   Constraints cons;
-  cons.fixed.assign(3 * mesh.points.cols(), 0);
+  cons.fixed.assign(3 * static_cast<std::size_t>(solid->nodes()), 0);
   for (int tag : p.fixed_tags)
     for (const auto& t : tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"))
-      for (int a : t)
+      for (int a : triangle_nodes(t))
         for (int i = 0; i < 3; ++i) cons.fixed[3 * a + i] = 1;
   for (const auto& [tag, held] : p.fixed_components)
     for (const auto& t : tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"))
-      for (int a : t)
+      for (int a : triangle_nodes(t))
         for (int i = 0; i < 3; ++i)
           if (held[i]) cons.fixed[3 * a + i] = 1;
   for (const auto& [tag, k] : p.springs) {
@@ -250,16 +284,25 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   }
   std::vector<CavityLoad> cavities;
   std::vector<FaceLoad> faces;
-  if (p.cavity_tag)
-    cavities.push_back(
-        {repair_surface(mesh.points,
-                        tagged_triangles(surfaces, p.cavity_tag, mesh.points.cols(), "surfaces"), 0,
-                        fmt::format("surfaces (tag {})", p.cavity_tag))
-             .cavity,
-         {}});
-  if (p.face_tag)
-    faces.push_back({tagged_triangles(surfaces, p.face_tag, mesh.points.cols(), "surfaces"), {}});
-  Mechanics mech(solid, cons, cavities, faces);
+  if (p.cavity_tag) {
+    Cavity cavity =
+        repair_surface(mesh.points,
+                       tagged_triangles(surfaces, p.cavity_tag, mesh.points.cols(), "surfaces"), 0,
+                       fmt::format("surfaces (tag {})", p.cavity_tag))
+            .cavity;
+    if (quadratic) cavity = quadratic_cavity(cavity, *quadratic);
+    cavities.push_back({std::move(cavity), {}});
+  }
+  if (p.face_tag) {
+    FaceLoad face{tagged_triangles(surfaces, p.face_tag, mesh.points.cols(), "surfaces"), {}, {}};
+    if (quadratic)
+      for (const auto& t : face.triangles) {
+        const QuadraticTriangle q = quadratic->triangle(t);
+        face.edge_nodes.push_back({q[3], q[4], q[5]});
+      }
+    faces.push_back(std::move(face));
+  }
+  Mechanics mech(*solid, cons, cavities, faces);
   // Probes: nearest nodes.
   std::vector<int> probe_nodes;
   for (const auto& [name, q] : p.probes) {
@@ -278,8 +321,11 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     for (const char* c : {"x", "y", "z"}) cols.push_back(fmt::format("{}_{}_mm", name, c));
   result.path.set_columns(cols);
   StaticSolver solver(mech, p.newton);
+  if (initial && initial->cols() != mesh.points.cols())
+    fail_input("the initial state does not fit the mesh");
+  // Quadratic cells start their edge nodes at the midpoints of the initial vertices.
   Points x = initial ? *initial : mesh.points;
-  if (x.cols() != mesh.points.cols()) fail_input("the initial state does not fit the mesh");
+  if (quadratic) x = quadratic_positions(*quadratic, x);
   StaticStage previous;
   for (std::size_t i = 0; i < p.stages.size(); ++i) {
     const StaticStage& s = p.stages[i];
@@ -305,7 +351,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     });
     previous = s;
   }
-  result.x = x;
+  result.x = x.leftCols(mesh.points.cols());  // the vertices
   result.solver = solver.totals();
   result.factor_nonzeros = solver.factor_nonzeros();
   result.free_dofs = mech.matrix().free_dofs();

@@ -6,6 +6,9 @@
 //   material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}   # or mooney_rivlin: c1, c2
 //   volume: {treatment: nodal, K: 10 MPa, element_fraction: 0}
 //                                              # nodal (Bonet-Burton) or element (plain P1)
+//   element: linear                            # or quadratic: 10-node cells on the mesh's
+//                                              # edges, one mean dilatation per cell (P2-P0;
+//                                              # treatment: element)
 //   fixed: [4]                                 # surface tags held in all directions
 //   fixed_components: [{tag: 2, components: [z]}]  # or in some directions only
 //   springs: [{tag: 3, stiffness: 1 kPa/mm}]   # springs to rest, per unit area of the tag
@@ -36,6 +39,7 @@ struct StaticProblem {
   double C = 0, bf = 1, bt = 1, bfs = 1;  // Guccione (Pa)
   double c1 = 0, c2 = 0;                  // Mooney-Rivlin (Pa)
   VolumeTreatment treatment = VolumeTreatment::nodal;
+  bool quadratic = false;  // 10-node cells (heart/mech/quadratic_solid.h)
   double bulk_modulus = 0;  // Pa
   double element_fraction = 0;
   std::vector<int> fixed_tags;

@@ -4,6 +4,7 @@
 
 #include "heart/core/error.h"
 #include "heart/mesh/quadratic_mesh.h"
+#include "heart/mesh/quadratic_triangle.h"
 
 namespace heart {
 namespace {
@@ -67,30 +68,6 @@ void for_each_quadratic_patch(const Cavity& c, int N, F&& f) {
   }
 }
 
-// The 6-point rule of Dunavant (1985), degree 4, on the reference triangle (weights sum to 1/2).
-struct TrianglePoint {
-  double xi, eta, w;
-};
-constexpr TrianglePoint kRule[6] = {
-    {0.445948490915965, 0.445948490915965, 0.5 * 0.223381589678011},
-    {0.445948490915965, 0.108103018168070, 0.5 * 0.223381589678011},
-    {0.108103018168070, 0.445948490915965, 0.5 * 0.223381589678011},
-    {0.091576213509771, 0.091576213509771, 0.5 * 0.109951743655322},
-    {0.091576213509771, 0.816847572980459, 0.5 * 0.109951743655322},
-    {0.816847572980459, 0.091576213509771, 0.5 * 0.109951743655322}};
-
-// Quadratic triangle shape functions and their xi, eta derivatives at a point.
-void shape6(double xi, double eta, double N[6], double Nx[6], double Ne[6]) {
-  const double l0 = 1 - xi - eta, l1 = xi, l2 = eta;
-  N[0] = l0 * (2 * l0 - 1), N[1] = l1 * (2 * l1 - 1), N[2] = l2 * (2 * l2 - 1);
-  N[3] = 4 * l0 * l1, N[4] = 4 * l1 * l2, N[5] = 4 * l2 * l0;
-  // dl0 = (-1, -1), dl1 = (1, 0), dl2 = (0, 1).
-  Nx[0] = -(4 * l0 - 1), Nx[1] = 4 * l1 - 1, Nx[2] = 0;
-  Nx[3] = 4 * (l0 - l1), Nx[4] = 4 * l2, Nx[5] = -4 * l2;
-  Ne[0] = -(4 * l0 - 1), Ne[1] = 0, Ne[2] = 4 * l2 - 1;
-  Ne[3] = -4 * l1, Ne[4] = 4 * l1, Ne[5] = 4 * (l0 - l2);
-}
-
 // The extended positions: the nodes, then the ring barycentres.
 Points extended_positions(const Cavity& c, const Points& x) {
   Points X(3, x.cols() + static_cast<Eigen::Index>(c.rings.size()));
@@ -121,9 +98,9 @@ void for_each_quadratic_point(const Cavity& c, const Points& X, Eigen::Index N, 
   for_each_quadratic_patch(c, static_cast<int>(N), [&](const Patch& p) {
     Eigen::Matrix<double, 3, 6> P;
     for (int a = 0; a < 6; ++a) P.col(a) = 0.5 * (X.col(p[a].a) + X.col(p[a].b));
-    for (const auto& q : kRule) {
+    for (const auto& q : kTriangleRule4) {
       double Nv[6], Nx[6], Ne[6];
-      shape6(q.xi, q.eta, Nv, Nx, Ne);
+      quadratic_triangle_shape(q.xi, q.eta, Nv, Nx, Ne);
       const Eigen::Vector3d x = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Nv);
       const Eigen::Vector3d t1 = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Nx);
       const Eigen::Vector3d t2 = P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Ne);
@@ -167,30 +144,50 @@ Eigen::SparseMatrix<double> quadratic_hessian(const Cavity& c, const Points& x) 
   const Eigen::Index N = x.cols();
   const Points X = extended_positions(c, x);
   std::vector<Eigen::Triplet<double>> trip;
-  for_each_quadratic_point(
-      c, X, N,
-      [&](double w, const double* Nv, const double* Nx, const double* Ne, const Eigen::Vector3d& p,
-          const Eigen::Vector3d& t1, const Eigen::Vector3d& t2, const Patch& patch) {
-        // The second derivative of [x, t1, t2] / 3 in the nodes k (rows) and l (columns).
-        const Eigen::Matrix3d S1 = skew(t1), S2 = skew(t2), Sx = skew(p);
-        for (int k = 0; k < 6; ++k)
-          for (int l = 0; l < 6; ++l) {
-            const Eigen::Matrix3d H =
-                w / 3 *
-                ((Nx[k] * Nv[l] - Nv[k] * Nx[l]) * S2 + (Nv[k] * Ne[l] - Ne[k] * Nv[l]) * S1 +
-                 (Ne[k] * Nx[l] - Nx[k] * Ne[l]) * Sx);
-            for (int ka : {patch[k].a, patch[k].b})
-              for (int la : {patch[l].a, patch[l].b})
-                for (int r = 0; r < 3; ++r)
-                  for (int s = 0; s < 3; ++s)
-                    trip.emplace_back(3 * ka + r, 3 * la + s, 0.25 * H(r, s));
-          }
-      });
+  for_each_quadratic_patch(c, static_cast<int>(N), [&](const Patch& patch) {
+    Eigen::Matrix<double, 3, 6> P;
+    for (int a = 0; a < 6; ++a) P.col(a) = 0.5 * (X.col(patch[a].a) + X.col(patch[a].b));
+    // The second derivative of [x, t1, t2] / 3 in the patch's nodes k (rows) and l (columns),
+    // summed over the rule's points.
+    Eigen::Matrix<double, 18, 18> H = Eigen::Matrix<double, 18, 18>::Zero();
+    for (const auto& q : kTriangleRule4) {
+      double Nv[6], Nx[6], Ne[6];
+      quadratic_triangle_shape(q.xi, q.eta, Nv, Nx, Ne);
+      const Eigen::Matrix3d S1 = skew(P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Nx));
+      const Eigen::Matrix3d S2 = skew(P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Ne));
+      const Eigen::Matrix3d Sx = skew(P * Eigen::Map<const Eigen::Matrix<double, 6, 1>>(Nv));
+      for (int k = 0; k < 6; ++k)
+        for (int l = 0; l < 6; ++l)
+          H.block<3, 3>(3 * k, 3 * l) +=
+              q.w / 3 *
+              ((Nx[k] * Nv[l] - Nv[k] * Nx[l]) * S2 + (Nv[k] * Ne[l] - Ne[k] * Nv[l]) * S1 +
+               (Ne[k] * Nx[l] - Nx[k] * Ne[l]) * Sx);
+    }
+    // A patch node is a point (weight 1) or a midpoint (1/2 on each end).
+    auto ends = [&](const PatchNode& n, auto&& f) {
+      if (n.a == n.b) {
+        f(n.a, 1.0);
+      } else {
+        f(n.a, 0.5);
+        f(n.b, 0.5);
+      }
+    };
+    for (int k = 0; k < 6; ++k)
+      for (int l = 0; l < 6; ++l)
+        ends(patch[k], [&](int i, double wi) {
+          ends(patch[l], [&](int j, double wj) {
+            for (int r = 0; r < 3; ++r)
+              for (int s = 0; s < 3; ++s)
+                trip.emplace_back(3 * i + r, 3 * j + s, wi * wj * H(3 * k + r, 3 * l + s));
+          });
+        });
+  });
   Eigen::SparseMatrix<double> He(X.size(), X.size());
   He.setFromTriplets(trip.begin(), trip.end());
   const Eigen::SparseMatrix<double> P = extension(c, N);
   return Eigen::SparseMatrix<double>(P.transpose() * He * P);
 }
+
 }  // namespace
 
 Cavity quadratic_cavity(const Cavity& linear, const QuadraticMesh& mesh) {

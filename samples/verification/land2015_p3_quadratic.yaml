@@ -1,0 +1,14 @@
+# Land et al. 2015, problem 3 (as land2015_p3.yaml: fibres, active stress T_a f0 (x) f0, base
+# fixed) on quadratic tetrahedra: the mesh's cells with a node on every edge, one mean
+# dilatation per cell (P2-P0), K = 1000 C. The fibre and the active tension are per cell.
+material: {law: guccione, C: 2 kPa, bf: 8, bt: 2, bfs: 4}
+volume: {treatment: element, K: 2 MPa}
+element: quadratic
+fixed: [4]
+cavity: 1
+stages:
+  - {steps: 40, cavity_pressure: 15 kPa}
+  - {steps: 40, cavity_pressure: 15 kPa, active_tension: 60 kPa}
+probes:
+  endo_apex: [0, 0, -17]
+  epi_apex: [0, 0, -20]
