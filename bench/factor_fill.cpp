@@ -6,12 +6,23 @@
 //  - mixed u-p (a P1-P1 or MINI element with nodal pressure unknowns, bubbles condensed):
 //    plain P1's node graph with 4 dofs per node. Its matrix is a saddle point, which needs
 //    LDL' or LU; the LL' figures are the lower bound of that cost.
-// Usage: factor_fill mesh.vtu   (run by bench/factor_fill.sh)
+// With --time, also times one numeric factorisation of the nodal-pressure tangent (CHOLMOD
+// LL') against the mixed element's saddle-point matrix [A B; B' -C] (A the P1 tangent, B the
+// divergence of each cell, C a pressure Laplacian h^2/mu plus the mass over K, as a MINI
+// element's condensed bubbles give) by UMFPACK's LU and by CHOLMOD's simplicial LDL'.
+// Usage: factor_fill mesh.vtu [--time]   (run by bench/factor_fill.sh)
+#include <Eigen/CholmodSupport>
+#include <Eigen/LU>
+
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <memory>
 #include <vector>
 
+#include "heart/core/stopwatch.h"
 #include "heart/io/vtk_files.h"
+#include "heart/core/parallel.h"
 #include "heart/linalg/sparse_cholesky.h"
 #include "heart/mech/solid.h"
 
@@ -49,6 +60,51 @@ Eigen::SparseMatrix<double> per_node(const Eigen::SparseMatrix<double>& A3, int 
   return A;
 }
 
+// The mixed u-p saddle-point matrix on 4 dofs per node (x, y, z, p), from the P1 tangent A.
+Eigen::SparseMatrix<double> saddle_point(const TetMesh& mesh, const Eigen::SparseMatrix<double>& A,
+                                         double mu, double K) {
+  std::vector<Eigen::Triplet<double>> t;
+  const double shift = 1e-6 * A.diagonal().mean();  // the free body's rigid modes
+  for (int col = 0; col < A.outerSize(); ++col)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, col); it; ++it)
+      t.emplace_back(4 * (it.row() / 3) + it.row() % 3, 4 * (col / 3) + col % 3,
+                     it.value() + (it.row() == col ? shift : 0));
+  for (const auto& tet : mesh.tets) {
+    Eigen::Matrix3d D;
+    for (int k = 0; k < 3; ++k) D.col(k) = mesh.points.col(tet[k + 1]) - mesh.points.col(tet[0]);
+    const double V = std::abs(D.determinant()) / 6, h2 = std::pow(V, 2.0 / 3.0);
+    const Eigen::Matrix3d Di = D.inverse();
+    Eigen::Matrix<double, 3, 4> g;
+    g.col(0) = -Di.transpose() * Eigen::Vector3d::Ones();
+    for (int k = 0; k < 3; ++k) g.col(k + 1) = Di.row(k).transpose();
+    for (int a = 0; a < 4; ++a)
+      for (int q = 0; q < 4; ++q) {
+        for (int i = 0; i < 3; ++i) {
+          t.emplace_back(4 * tet[a] + i, 4 * tet[q] + 3, V / 4 * g(i, a));
+          t.emplace_back(4 * tet[q] + 3, 4 * tet[a] + i, V / 4 * g(i, a));
+        }
+        t.emplace_back(4 * tet[a] + 3, 4 * tet[q] + 3,
+                       -(h2 / mu) * V * g.col(a).dot(g.col(q)) - (a == q ? V / 4 / K : 0));
+      }
+  }
+  Eigen::SparseMatrix<double> M(4 * mesh.points.cols(), 4 * mesh.points.cols());
+  M.setFromTriplets(t.begin(), t.end());
+  return M;
+}
+
+// Seconds of one numeric factorisation (after the analysis) and the relative residual of a
+// solve with it.
+template <class Solver>
+void time_factorisation(const char* name, Solver& solver, const Eigen::SparseMatrix<double>& M) {
+  solver.analyzePattern(M);
+  Stopwatch clock;
+  solver.factorize(M);
+  const double seconds = clock.seconds();
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(M.rows());
+  const Eigen::VectorXd x = solver.solve(b);
+  std::printf("%-28s %8.2f s   residual %.1e\n", name, seconds, (M * x - b).norm() / b.norm());
+}
+
 void report(const char* name, const Eigen::SparseMatrix<double>& A) {
   SparseCholesky llt;
   llt.analyze(A);
@@ -59,8 +115,9 @@ void report(const char* name, const Eigen::SparseMatrix<double>& A) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 2) {
-    std::fprintf(stderr, "usage: factor_fill mesh.vtu\n");
+  const bool timed = argc == 3 && std::strcmp(argv[2], "--time") == 0;
+  if (argc != 2 && !timed) {
+    std::fprintf(stderr, "usage: factor_fill mesh.vtu [--time]\n");
     return 2;
   }
   try {
@@ -72,6 +129,19 @@ int main(int argc, char** argv) {
     report("plain_P1", p1);
     report("nodal_pressure", solid_tangent(mesh, mech::VolumeTreatment::nodal));
     report("mixed_u_p", per_node(p1, 4));
+    if (timed) {
+      set_blas_threads(thread_count());
+      Eigen::SparseMatrix<double> nodal = solid_tangent(mesh, mech::VolumeTreatment::nodal);
+      nodal.diagonal().array() += 1e-6 * nodal.diagonal().mean();
+      Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
+      time_factorisation("nodal_pressure CHOLMOD LL'", llt, nodal);
+      const Eigen::SparseMatrix<double> M = saddle_point(mesh, p1, 1e3, 1e6);
+      Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
+      lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
+      time_factorisation("mixed_u_p UMFPACK LU", lu, M);
+      Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+      time_factorisation("mixed_u_p CHOLMOD LDL'", ldlt, M);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "factor_fill: %s\n", e.what());
     return 2;

@@ -2,7 +2,9 @@
 # Benchmark: the Cholesky factor's nonzeros and flops of plain P1, heartcal's nodal-pressure
 # solid and a mixed u-p element, on the phantom meshed at about 20k, 40k and 80k tetrahedra
 # (or the targets given): what a formulation without the 2-ring coupling would save in each
-# factorisation. Usage: bench/factor_fill.sh [TARGET...]   (build first)
+# factorisation. FACTOR_TIME=1 also times one numeric factorisation of the nodal-pressure
+# tangent against the mixed element's saddle-point matrix (UMFPACK LU, CHOLMOD LDL').
+# Usage: [FACTOR_TIME=1] bench/factor_fill.sh [TARGET...]   (build first)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 work=$(mktemp -d)
@@ -13,5 +15,5 @@ targets=("$@")
 for target in "${targets[@]}"; do
   "$root/build/tools/heart-mesh" -q "$work/phantom.mha" --target-cells "$target" \
     -o "$work/mesh.vtu" --surfaces "$work/surfaces.vtp"
-  "$root/build/bench/factor_fill" "$work/mesh.vtu"
+  "$root/build/bench/factor_fill" "$work/mesh.vtu" ${FACTOR_TIME:+--time}
 done

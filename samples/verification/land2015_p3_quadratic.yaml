@@ -7,8 +7,8 @@ element: quadratic
 fixed: [4]
 cavity: 1
 stages:
-  - {steps: 40, cavity_pressure: 15 kPa}
-  - {steps: 40, cavity_pressure: 15 kPa, active_tension: 60 kPa}
+  - {steps: 10, cavity_pressure: 15 kPa}
+  - {steps: 10, cavity_pressure: 15 kPa, active_tension: 60 kPa}
 probes:
   endo_apex: [0, 0, -17]
   epi_apex: [0, 0, -20]
