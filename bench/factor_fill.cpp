@@ -20,9 +20,9 @@
 #include <memory>
 #include <vector>
 
+#include "heart/core/parallel.h"
 #include "heart/core/stopwatch.h"
 #include "heart/io/vtk_files.h"
-#include "heart/core/parallel.h"
 #include "heart/linalg/sparse_cholesky.h"
 #include "heart/mech/solid.h"
 

@@ -12,8 +12,8 @@
 #include "heart/mech/quadratic_solid.h"
 #include "heart/mech/solid.h"
 #include "heart/mesh/quadratic_mesh.h"
-#include "heart/mesh/tet_mesh_ops.h"
 #include "heart/mesh/surface_repair.h"
+#include "heart/mesh/tet_mesh_ops.h"
 #include "heart/phantom/benchmarks.h"
 
 using namespace heart;
@@ -132,7 +132,7 @@ TEST(Solid, CavityAndFacePressureTangents) {
     check(problem, perturbed(m.points, 2e-4, 7), 0.7);
   }
   {
-    Mechanics problem(solid, fx.constraints, {}, {FaceLoad{epi, {0, 3e3}}});
+    Mechanics problem(solid, fx.constraints, {}, {FaceLoad{epi, {0, 3e3}, {}}});
     EXPECT_FALSE(problem.symmetric());
     check(problem, perturbed(m.points, 2e-4, 9), 0.7);
   }

@@ -73,15 +73,15 @@ TEST(StaticProblem, LandProblem2QuadraticCoarseRegression) {
   // meshes' convergence to Taylor-Hood is in the README.
   const auto land = phantom::land_ellipsoid(1);
   const StaticResult r = run_static_problem(
-      read_static_problem(HEART_SOURCE_DIR
-                          "/samples/verification/land2015_p2_quadratic.yaml"),
+      read_static_problem(HEART_SOURCE_DIR "/samples/verification/land2015_p2_quadratic.yaml"),
       land.mesh, land.surfaces, "land");
   const auto endo = r.path.numbers("endo_apex_z_mm"), p = r.path.numbers("cavity_pressure_kPa");
   EXPECT_NEAR(endo.back(), -27.002, 0.002);
   EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -28.518, 0.002);
   EXPECT_NEAR(p.back(), 10, 1e-9);
   EXPECT_EQ(r.x.cols(), land.mesh.points.cols());  // the vertices only
-  const auto at = std::find_if(p.begin(), p.end(), [](double v) { return std::abs(v - 2.8) < 1e-9; });
+  const auto at =
+      std::find_if(p.begin(), p.end(), [](double v) { return std::abs(v - 2.8) < 1e-9; });
   ASSERT_NE(at, p.end());
   EXPECT_NEAR(endo[at - p.begin()], -21.672, 0.002);
 }

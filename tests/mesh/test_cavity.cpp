@@ -7,9 +7,9 @@
 
 #include "heart/mesh/cavity.h"
 #include "heart/mesh/quadratic_mesh.h"
+#include "heart/mesh/surface_repair.h"
 #include "heart/mesh/tet_mesh_ops.h"
 #include "heart/phantom/benchmarks.h"
-#include "heart/mesh/surface_repair.h"
 #include "heart/phantom/ellipsoid.h"
 #include "support/test_support.h"
 
@@ -167,8 +167,7 @@ TEST(CavityVolume, QuadraticSurfaceIsExactUnderAQuadraticMap) {
     x(0, n) = X + a * X * X;
     x(1, n) = Y + b * X * Y;
   }
-  const double exact =
-      Ly * Lz * (Lx + (2 * a + b) * Lx * Lx / 2 + 2 * a * b * Lx * Lx * Lx / 3);
+  const double exact = Ly * Lz * (Lx + (2 * a + b) * Lx * Lx / 2 + 2 * a * b * Lx * Lx * Lx / 3);
   EXPECT_NEAR(cavity_volume(quadratic, x), exact, 1e-12 * exact);
   EXPECT_NEAR(cavity_volume(quadratic, q.points), Lx * Ly * Lz, 1e-12 * exact);
   // The linear surface through the vertices alone misses the curvature.
@@ -196,7 +195,8 @@ TEST(CavityVolume, QuadraticGradientAndHessianMatchFiniteDifferences) {
     Points xp = x, xm = x;
     xp.data()[d] += h;
     xm.data()[d] -= h;
-    gerr = std::max(gerr, std::abs((cavity_volume(cav, xp) - cavity_volume(cav, xm)) / (2 * h) - g[d]));
+    gerr = std::max(gerr,
+                    std::abs((cavity_volume(cav, xp) - cavity_volume(cav, xm)) / (2 * h) - g[d]));
     const Eigen::VectorXd col =
         (cavity_volume_gradient(cav, xp) - cavity_volume_gradient(cav, xm)) / (2 * h);
     herr = std::max(herr, (col - H.col(d)).cwiseAbs().maxCoeff());

@@ -24,6 +24,17 @@ Eigen::Matrix3d from_voigt(const Sym6& a) {
   return A;
 }
 
+Eigen::Matrix<double, 6, 3> strain_rows(const Eigen::Matrix3d& F, const Eigen::Vector3d& g) {
+  Eigen::Matrix<double, 6, 3> B;
+  for (int m = 0; m < 6; ++m) {
+    const int I = kI[m], J = kJ[m];
+    B.row(m) = I == J
+                   ? Eigen::RowVector3d(g(I) * F.col(I).transpose())
+                   : Eigen::RowVector3d(g(J) * F.col(I).transpose() + g(I) * F.col(J).transpose());
+  }
+  return B;
+}
+
 const Sym6& voigt_weights() {
   static const Sym6 w = (Sym6() << 1, 1, 1, 2, 2, 2).finished();
   return w;

@@ -21,6 +21,10 @@ Eigen::Matrix3d from_voigt(const Sym6& a);
 // Weights that turn a tensor-component 6-vector into an engineering one: A:B = a' diag(w) b.
 const Sym6& voigt_weights();
 
+// The Green-Lagrange strain's variation from a node's displacement: dE_eng = B_a dx_a, with
+// F the deformation gradient and g the node's reference shape function gradient.
+Eigen::Matrix<double, 6, 3> strain_rows(const Eigen::Matrix3d& F, const Eigen::Vector3d& g);
+
 // A law in the isochoric invariants: W_bar(C_bar) with S_bar = 2 dW_bar/dC_bar and
 // CC_bar = 4 d2W_bar/dC_bar2. `frame` has the fibre, sheet and normal directions as rows
 // (reference configuration). Returns +inf (and leaves the outputs) where the energy overflows,

@@ -92,8 +92,8 @@ void add_quadratic_face_load(const FaceLoad& f, double p, const Points& x, Eigen
 
 }  // namespace
 
-Mechanics::Mechanics(const SolidBody& solid, Constraints constraints, std::vector<CavityLoad> cavities,
-                     std::vector<FaceLoad> faces)
+Mechanics::Mechanics(const SolidBody& solid, Constraints constraints,
+                     std::vector<CavityLoad> cavities, std::vector<FaceLoad> faces)
     : solid_(solid),
       constraints_(std::move(constraints)),
       cavities_(std::move(cavities)),

@@ -14,7 +14,6 @@ namespace heart::mech {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kI[6] = {0, 1, 2, 0, 1, 0}, kJ[6] = {0, 1, 2, 1, 2, 2};
 constexpr int kEdges[6][2] = {{0, 1}, {1, 2}, {0, 2}, {0, 3}, {1, 3}, {2, 3}};
 // The symmetric 4-point rule, exact for quadratics: barycentric (a, b, b, b) and permutations.
 constexpr double kA = 0.5854101966249685, kB = 0.1381966011250105;
@@ -161,17 +160,12 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
           // B (6 x 30): dE_eng = B dx.
           Eigen::Matrix<double, 6, 30> B;
           for (int n = 0; n < 10; ++n)
-            for (int m = 0; m < 6; ++m) {
-              const int I = kI[m], Jm = kJ[m];
-              const Eigen::Vector3d row =
-                  (I == Jm) ? Eigen::Vector3d(G[q](n, I) * F[q].col(I))
-                            : Eigen::Vector3d(G[q](n, Jm) * F[q].col(I) + G[q](n, I) * F[q].col(Jm));
-              B.block<1, 3>(m, 3 * n) = row.transpose();
-            }
+            B.block<6, 3>(0, 3 * n) = strain_rows(F[q], G[q].row(n).transpose());
           if (force) f.noalias() += w * B.transpose() * S[q];
           if (K) {
             T.noalias() += w * B.transpose() * CC[q] * B;
-            const Eigen::Matrix<double, 10, 10> geo = w * G[q] * from_voigt(S[q]) * G[q].transpose();
+            const Eigen::Matrix<double, 10, 10> geo =
+                w * G[q] * from_voigt(S[q]) * G[q].transpose();
             const double pw = p * w * J[q];
             for (int a = 0; a < 10; ++a)
               for (int b = 0; b < 10; ++b)

@@ -15,7 +15,6 @@ namespace heart::mech {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kI[6] = {0, 1, 2, 0, 1, 0}, kJ[6] = {0, 1, 2, 1, 2, 2};
 
 Eigen::Matrix<double, 3, 4> cell_positions(const Points& x, const Tetrahedron& t) {
   Eigen::Matrix<double, 3, 4> X;
@@ -288,14 +287,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       // B (6 x 12): dE_eng = B dx.
       const Eigen::Matrix<double, 4, 3>& g = grad_[c];
       Eigen::Matrix<double, 6, 12> B;
-      for (int a = 0; a < 4; ++a)
-        for (int m = 0; m < 6; ++m) {
-          const int I = kI[m], Jm = kJ[m];
-          const Eigen::Vector3d row =
-              (I == Jm) ? Eigen::Vector3d(g(a, I) * F.col(I))
-                        : Eigen::Vector3d(g(a, Jm) * F.col(I) + g(a, I) * F.col(Jm));
-          B.block<1, 3>(m, 3 * a) = row.transpose();
-        }
+      for (int a = 0; a < 4; ++a) B.block<6, 3>(0, 3 * a) = strain_rows(F, g.row(a).transpose());
       const double V0 = volume_[c];
       if (force) {
         Eigen::Matrix<double, 12, 1>& fe = cell_force_[c];

@@ -138,8 +138,10 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
   if (top.has("element")) {
     p.quadratic = top.text("element", {"linear", "quadratic"}) == "quadratic";
     if (p.quadratic && p.treatment != VolumeTreatment::element)
-      fail_input("{}: 'element: quadratic' takes 'volume: {{treatment: element}}' (one mean "
-                 "dilatation per cell)", source);
+      fail_input(
+          "{}: 'element: quadratic' takes 'volume: {{treatment: element}}' (one mean "
+          "dilatation per cell)",
+          source);
     if (p.quadratic && p.element_fraction != 0)
       fail_input("{}: 'volume.element_fraction' belongs to the nodal treatment", source);
   }

@@ -42,7 +42,6 @@ Eigen::Matrix3d skew(const Eigen::Vector3d& v) {
   return m;
 }
 
-
 // Quadratic surfaces. Nodes are numbered in an extended set: the mesh's nodes, then one
 // barycentre per ring (N + r). A patch's node is a point or the midpoint of two of them.
 struct PatchNode {
@@ -55,7 +54,11 @@ void for_each_quadratic_patch(const Cavity& c, int N, F&& f) {
   for (std::size_t i = 0; i < c.triangles.size(); ++i) {
     const auto& t = c.triangles[i];
     const auto& e = c.edge_nodes[i];
-    f(Patch{PatchNode{t[0], t[0]}, {t[1], t[1]}, {t[2], t[2]}, {e[0], e[0]}, {e[1], e[1]},
+    f(Patch{PatchNode{t[0], t[0]},
+            {t[1], t[1]},
+            {t[2], t[2]},
+            {e[0], e[0]},
+            {e[1], e[1]},
             {e[2], e[2]}});
   }
   for (std::size_t r = 0; r < c.rings.size(); ++r) {
@@ -113,12 +116,11 @@ double quadratic_volume(const Cavity& c, const Points& x) {
   Points X = extended_positions(c, x);
   X.colwise() -= Eigen::Vector3d(x.col(c.triangles.empty() ? 0 : c.triangles[0][0]));
   double V = 0;
-  for_each_quadratic_point(c, X, x.cols(),
-                           [&](double w, const double*, const double*, const double*,
-                               const Eigen::Vector3d& p, const Eigen::Vector3d& t1,
-                               const Eigen::Vector3d& t2, const Patch&) {
-                             V += w / 3 * p.dot(t1.cross(t2));
-                           });
+  for_each_quadratic_point(
+      c, X, x.cols(),
+      [&](double w, const double*, const double*, const double*, const Eigen::Vector3d& p,
+          const Eigen::Vector3d& t1, const Eigen::Vector3d& t2,
+          const Patch&) { V += w / 3 * p.dot(t1.cross(t2)); });
   return V;
 }
 
@@ -204,8 +206,9 @@ Cavity quadratic_cavity(const Cavity& linear, const QuadraticMesh& mesh) {
     std::vector<int> m;
     for (std::size_t k = 0; k < ring.size(); ++k) {
       const int node = mesh.edge_node(ring[k], ring[(k + 1) % ring.size()]);
-      if (node < 0) fail_input("a ring edge ({}, {}) is not on the mesh's cells", ring[k],
-                               ring[(k + 1) % ring.size()]);
+      if (node < 0)
+        fail_input("a ring edge ({}, {}) is not on the mesh's cells", ring[k],
+                   ring[(k + 1) % ring.size()]);
       m.push_back(node);
     }
     q.ring_edge_nodes.push_back(std::move(m));

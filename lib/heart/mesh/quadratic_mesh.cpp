@@ -33,8 +33,7 @@ QuadraticMesh quadratic_mesh(const TetMesh& mesh) {
   all.reserve(6 * mesh.tets.size());
   for (std::size_t c = 0; c < mesh.tets.size(); ++c)
     for (int e = 0; e < 6; ++e)
-      all.emplace_back(edge_key(mesh.tets[c][kEdges[e][0]], mesh.tets[c][kEdges[e][1]]),
-                       6 * c + e);
+      all.emplace_back(edge_key(mesh.tets[c][kEdges[e][0]], mesh.tets[c][kEdges[e][1]]), 6 * c + e);
   std::sort(all.begin(), all.end());
   std::vector<std::pair<std::size_t, std::uint64_t>> first;  // (first slot, key)
   for (std::size_t i = 0; i < all.size(); ++i)
