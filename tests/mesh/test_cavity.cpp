@@ -53,7 +53,7 @@ TEST(CavityVolume, ClosedEllipsoidConvergesSecondOrder) {
   double previous = 0;
   for (int n : {16, 32, 64, 128, 256}) {
     const SurfaceMesh s = test::closed_ellipsoid(a, b, c, 2 * n, n);
-    const double err = std::abs(cavity_volume({s.triangles, {}}, s.points) - exact) / exact;
+    const double err = std::abs(cavity_volume({s.triangles, {}, {}, {}}, s.points) - exact) / exact;
     if (previous > 0) {
       EXPECT_NEAR(previous / err, 4.0, 0.3) << n;  // O(h^2)
     }
