@@ -23,6 +23,22 @@ Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& u) {
   return m;
 }
 
+// Couples the nodes of each triangle: its vertices, and its edge nodes when it is quadratic
+// (edge_nodes not empty).
+void couple_triangles(BlockPattern& pattern, const std::vector<Triangle>& triangles,
+                      const std::vector<std::array<int, 3>>& edge_nodes) {
+  for (std::size_t i = 0; i < triangles.size(); ++i) {
+    const auto& t = triangles[i];
+    if (edge_nodes.empty()) {
+      pattern.couple_all(t.data(), 3);
+    } else {
+      const auto& e = edge_nodes[i];
+      const int nodes[6] = {t[0], t[1], t[2], e[0], e[1], e[2]};
+      pattern.couple_all(nodes, 6);
+    }
+  }
+}
+
 BlockMatrix make_matrix(const SolidBody& solid, const std::vector<char>& fixed,
                         const std::vector<CavityLoad>& cavities,
                         const std::vector<FaceLoad>& faces) {
@@ -30,16 +46,7 @@ BlockMatrix make_matrix(const SolidBody& solid, const std::vector<char>& fixed,
   solid.add_pattern(pattern);
   for (const auto& c : cavities) {
     const Cavity& cav = c.cavity;
-    for (std::size_t i = 0; i < cav.triangles.size(); ++i) {
-      const auto& t = cav.triangles[i];
-      if (cav.quadratic()) {
-        const auto& e = cav.edge_nodes[i];
-        const int nodes[6] = {t[0], t[1], t[2], e[0], e[1], e[2]};
-        pattern.couple_all(nodes, 6);
-      } else {
-        pattern.couple_all(t.data(), 3);
-      }
-    }
+    couple_triangles(pattern, cav.triangles, cav.edge_nodes);
     // A ring's barycentre couples every node of the ring (and its edge nodes) with the others.
     for (std::size_t r = 0; r < cav.rings.size(); ++r) {
       std::vector<int> nodes = cav.rings[r];
@@ -48,17 +55,7 @@ BlockMatrix make_matrix(const SolidBody& solid, const std::vector<char>& fixed,
       pattern.couple_all(nodes.data(), static_cast<int>(nodes.size()));
     }
   }
-  for (const auto& f : faces)
-    for (std::size_t i = 0; i < f.triangles.size(); ++i) {
-      const auto& t = f.triangles[i];
-      if (f.edge_nodes.empty()) {
-        pattern.couple_all(t.data(), 3);
-      } else {
-        const auto& e = f.edge_nodes[i];
-        const int nodes[6] = {t[0], t[1], t[2], e[0], e[1], e[2]};
-        pattern.couple_all(nodes, 6);
-      }
-    }
+  for (const auto& f : faces) couple_triangles(pattern, f.triangles, f.edge_nodes);
   return BlockMatrix(std::move(pattern), fixed);
 }
 

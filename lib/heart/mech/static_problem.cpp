@@ -5,6 +5,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -263,6 +264,9 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     std::vector<int> nodes(t.begin(), t.end());
     if (quadratic) {
       const QuadraticTriangle q = quadratic->triangle(t);
+      if (*std::min_element(q.begin(), q.end()) < 0)
+        fail_input("{} surfaces: triangle ({}, {}, {}) is not a face of the mesh's cells", source,
+                   t[0], t[1], t[2]);
       nodes.assign(q.begin(), q.end());
     }
     return nodes;
@@ -299,7 +303,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     FaceLoad face{tagged_triangles(surfaces, p.face_tag, mesh.points.cols(), "surfaces"), {}, {}};
     if (quadratic)
       for (const auto& t : face.triangles) {
-        const QuadraticTriangle q = quadratic->triangle(t);
+        const std::vector<int> q = triangle_nodes(t);
         face.edge_nodes.push_back({q[3], q[4], q[5]});
       }
     faces.push_back(std::move(face));
