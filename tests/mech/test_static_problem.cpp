@@ -42,6 +42,10 @@ TEST(StaticProblem, ParsesUnitsAndStages) {
   EXPECT_DOUBLE_EQ(p.stages[0].cavity_pressure, 10e3);
   ASSERT_EQ(p.probes.size(), 2u);
   EXPECT_NEAR(p.probes[1].second.z(), -0.020, 1e-15);
+  EXPECT_EQ(p.newton.reuse_iterations, NewtonOptions{}.reuse_iterations);
+  const StaticProblem q =
+      parse_static_problem(std::string(kP2) + "newton: {reuse_iterations: 30}\n", "p2.yaml");
+  EXPECT_EQ(q.newton.reuse_iterations, 30);
 }
 
 TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
@@ -53,6 +57,7 @@ TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
   expect_refused("material: [", "malformed YAML");
   expect_refused(std::string(kP2) + "element: quadratic\n", "takes 'volume: {treatment: element}'");
   expect_refused(std::string(kP2) + "element: cubic\n", "expected one of");
+  expect_refused(std::string(kP2) + "newton: {reuse_iterations: -1}\n", "newton.reuse_iterations");
 }
 
 TEST(StaticProblem, LandProblem2CoarseRegression) {

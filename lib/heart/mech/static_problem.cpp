@@ -210,6 +210,8 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
     Reader n(top.node("newton"), source, "newton.");
     p.newton.residual_tolerance = n.quantity("tolerance", "1", 1e-16, 1e-2, 1e-9);
     if (n.has("max_iterations")) p.newton.max_iterations = n.integer("max_iterations", 1, 1000);
+    if (n.has("reuse_iterations"))
+      p.newton.reuse_iterations = n.integer("reuse_iterations", 0, 1000);
   }
   if (p.cavity_tag == 0)
     for (const auto& s : p.stages)

@@ -17,7 +17,9 @@
 //   stages:                                    # each ramps linearly from the previous values
 //     - {steps: 40, cavity_pressure: 10 kPa, face_pressure: 0, active_tension: 0}
 //   probes: {endo_apex: [0, 0, -17]}           # mm; the nearest mesh node is reported
-//   newton: {tolerance: 1e-9, max_iterations: 25}
+//   newton: {tolerance: 1e-9, max_iterations: 25, reuse_iterations: 12}
+//                                              # reuse: CG iterations on the last factor
+//                                              # before refactorising (0: always refactorise)
 #include <array>
 #include <filesystem>
 #include <string>
