@@ -55,15 +55,9 @@ QuadraticSolid::QuadraticSolid(const QuadraticMesh& mesh, std::shared_ptr<const 
   volume_.resize(nc);
   active_.assign(nc, 0.0);
   for (std::size_t c = 0; c < nc; ++c) {
-    Eigen::Matrix3d D;
-    for (int k = 0; k < 3; ++k)
-      D.col(k) = mesh.points.col(mesh.cells[c][k + 1]) - mesh.points.col(mesh.cells[c][0]);
-    const double V = D.determinant() / 6;
-    if (!(V > 0)) fail_input("cell {} is inverted or degenerate (volume {} m^3)", c, V);
-    const Eigen::Matrix3d Di = D.inverse();
-    grad_[c].bottomRows<3>() = Di;
-    grad_[c].row(0) = -Di.colwise().sum();
-    volume_[c] = V;
+    const TetGeometry g = tet_geometry(cell_positions(mesh.points, mesh.cells[c]).leftCols<4>(), c);
+    grad_[c] = g.grad;
+    volume_[c] = g.volume;
   }
 }
 

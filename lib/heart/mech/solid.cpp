@@ -24,6 +24,19 @@ Eigen::Matrix<double, 3, 4> cell_positions(const Points& x, const Tetrahedron& t
 
 }  // namespace
 
+TetGeometry tet_geometry(const Eigen::Matrix<double, 3, 4>& X, std::size_t cell) {
+  Eigen::Matrix3d D;
+  for (int k = 0; k < 3; ++k) D.col(k) = X.col(k + 1) - X.col(0);
+  const double V = D.determinant() / 6;
+  if (!(V > 0)) fail_input("cell {} is inverted or degenerate (volume {} m^3)", cell, V);
+  const Eigen::Matrix3d Di = D.inverse();  // rows: gradients of N_1..N_3
+  TetGeometry g;
+  g.grad.bottomRows<3>() = Di;
+  g.grad.row(0) = -Di.colwise().sum();
+  g.volume = V;
+  return g;
+}
+
 std::vector<Eigen::Matrix3d> fibre_frames(const TetMesh& mesh, const std::string& source) {
   const auto& f = require_array(mesh.cell_data, "fibre", 3, mesh.tets.size(), source);
   std::vector<Eigen::Matrix3d> frames(mesh.tets.size());
@@ -53,15 +66,10 @@ Solid::Solid(const TetMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
   node_volume_.assign(nn, 0.0);
   active_.assign(nc, 0.0);
   for (std::size_t c = 0; c < nc; ++c) {
-    const auto X = cell_positions(mesh.points, mesh.tets[c]);
-    Eigen::Matrix3d D;
-    for (int k = 0; k < 3; ++k) D.col(k) = X.col(k + 1) - X.col(0);
-    const double V = D.determinant() / 6;
-    if (!(V > 0)) fail_input("cell {} is inverted or degenerate (volume {} m^3)", c, V);
-    const Eigen::Matrix3d Di = D.inverse();  // rows: gradients of N_1..N_3
-    grad_[c].bottomRows<3>() = Di;
-    grad_[c].row(0) = -Di.colwise().sum();
-    volume_[c] = V;
+    const TetGeometry g = tet_geometry(cell_positions(mesh.points, mesh.tets[c]), c);
+    grad_[c] = g.grad;
+    volume_[c] = g.volume;
+    const double V = g.volume;
     for (int a : mesh.tets[c]) node_volume_[a] += V / 4;
   }
   // Node -> cells, and each node's patch.

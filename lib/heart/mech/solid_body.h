@@ -10,6 +10,15 @@
 
 namespace heart::mech {
 
+// The reference geometry of a straight-sided tetrahedron with vertices X (columns): the
+// gradients of its barycentric coordinates (rows) and its volume. InputError naming `cell` if
+// it is inverted or degenerate.
+struct TetGeometry {
+  Eigen::Matrix<double, 4, 3> grad;
+  double volume;
+};
+TetGeometry tet_geometry(const Eigen::Matrix<double, 3, 4>& X, std::size_t cell);
+
 class SolidBody {
  public:
   virtual ~SolidBody() = default;
