@@ -100,6 +100,36 @@ TEST(Solid, ForcesAndTangentMatchFiniteDifferences) {
   }
 }
 
+TEST(Solid, MixedPressureTangentIsLinearisedToSecondOrder) {
+  // Linearised at x0 and evaluated at x1, the mixed pressure's tangent differs from d2Pi/dx2
+  // only through J_lin - J(x1) = O(|x1 - x0|^2); linearised at x1 itself, it is d2Pi/dx2.
+  for (VolumeTreatment v : {VolumeTreatment::nodal, VolumeTreatment::element}) {
+    Fixture fx;
+    const auto& m = fx.land.mesh;
+    const auto law = std::make_shared<Guccione>(2e3, 8, 2, 4);
+    const Solid mixed(m, law, frames(m), {v, 2e5, 0, PressureIterate::mixed});
+    const Solid exact(m, law, frames(m), {v, 2e5, 0, PressureIterate::displacement});
+    Mechanics pm(mixed, fx.constraints, {}, {}), pe(exact, fx.constraints, {}, {});
+    const Points x0 = perturbed(m.points, 2e-5, 3);
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> u(-2e-5, 2e-5);
+    const Points d = Points::NullaryExpr(3, m.points.cols(), [&]() { return u(rng); });
+    auto gap = [&](double t, bool relinearise) {
+      const Points x1 = x0 + t * d;
+      pm.evaluate(x0, 1, nullptr, true);
+      if (relinearise) pm.evaluate(x1, 1, nullptr, true);
+      pm.evaluate(x1, 1, nullptr, true);
+      pe.evaluate(x1, 1, nullptr, true);
+      const Eigen::MatrixXd A = dense(pm.matrix()), B = dense(pe.matrix());
+      return (A - B).norm() / B.norm();
+    };
+    const double g1 = gap(1, false), g2 = gap(0.5, false);
+    EXPECT_GT(g1, 1e-8);
+    EXPECT_NEAR(g1 / g2, 4, 0.5);
+    EXPECT_LT(gap(1, true), 1e-13);
+  }
+}
+
 TEST(Solid, ActiveStressMooneyRivlinAndSprings) {
   Fixture fx;
   const auto& m = fx.land.mesh;

@@ -46,6 +46,13 @@ TEST(StaticProblem, ParsesUnitsAndStages) {
   const StaticProblem q =
       parse_static_problem(std::string(kP2) + "newton: {reuse_iterations: 30}\n", "p2.yaml");
   EXPECT_EQ(q.newton.reuse_iterations, 30);
+  EXPECT_EQ(p.pressure, PressureIterate::mixed);
+  EXPECT_DOUBLE_EQ(p.newton.forcing_max, NewtonOptions{}.forcing_max);
+  std::string yaml = std::string(kP2) + "newton: {forcing: 0}\n";
+  yaml.replace(yaml.find("K: 10 MPa"), 9, "K: 10 MPa, pressure: displacement");
+  const StaticProblem d = parse_static_problem(yaml, "p2.yaml");
+  EXPECT_EQ(d.pressure, PressureIterate::displacement);
+  EXPECT_EQ(d.newton.forcing_max, 0);
 }
 
 TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
@@ -60,6 +67,10 @@ TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
   expect_refused(std::string(kP2) + "newton: {reuse_iterations: -1}\n", "newton.reuse_iterations");
   expect_refused(std::string(kP2) + "fibres: points\n", "takes 'element: quadratic'");
   expect_refused(std::string(kP2) + "fibres: nodes\n", "expected one of");
+  expect_refused(std::string(kP2) + "newton: {forcing: 1}\n", "newton.forcing");
+  std::string quadratic = std::string(kP2) + "element: quadratic\n";
+  quadratic.replace(quadratic.find("nodal"), 5, "element, pressure: mixed");
+  expect_refused(quadratic, "'volume.pressure' belongs to linear cells");
 }
 
 TEST(StaticProblem, LandProblem2CoarseRegression) {
@@ -73,6 +84,22 @@ TEST(StaticProblem, LandProblem2CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("endo_apex_z_mm").back(), -25.634, 0.002);
   EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -28.012, 0.002);
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
+}
+
+TEST(StaticProblem, MixedPressureAndForcingKeepTheSolution) {
+  // The mixed pressure in the tangent and the loose CG tolerances far from the solution change
+  // the Newton path, not where it ends (resolution 1, the benchmark input).
+  const auto land = phantom::land_ellipsoid(1);
+  StaticProblem p = read_static_problem(HEART_SOURCE_DIR "/samples/verification/land2015_p2.yaml");
+  std::vector<double> endo;
+  for (PressureIterate pressure : {PressureIterate::mixed, PressureIterate::displacement})
+    for (double forcing : {0.1, 0.0}) {
+      p.pressure = pressure;
+      p.newton.forcing_max = forcing;
+      const StaticResult r = run_static_problem(p, land.mesh, land.surfaces, "land");
+      endo.push_back(r.path.numbers("endo_apex_z_mm").back());
+    }
+  for (double z : endo) EXPECT_NEAR(z, endo.back(), 1e-7);
 }
 
 TEST(StaticProblem, LandProblem2QuadraticCoarseRegression) {

@@ -156,37 +156,48 @@ struct Coupled {
             "Newton did not converge in {} iterations{}; |R| (N) / largest volume "
             "residual (mL) per iteration:{}",
             it, inverted_note(), history);
-      std::vector<mech::LowRankTerm> terms;
-      Eigen::VectorXd rhs = -res.R;
-      double w[2];
-      for (int c = 0; c < nv; ++c) {
-        w[c] = 1 / (dt * res.dq[c]);
-        rhs -= w[c] * res.r[c] * res.G[c];
-        terms.push_back({res.G[c], w[c]});
-      }
-      const Eigen::VectorXd dx_free = solver.solve_tangent(rhs, terms, rep);
-      const Eigen::VectorXd dx = mech.matrix().extend(dx_free);
-      double dP[2];
-      for (int c = 0; c < nv; ++c) dP[c] = w[c] * (-res.r[c] - res.G[c].dot(dx_free));
-      // Backtracking on the merit |R|^2/tol^2 + sum r^2/tol^2.
       Points y = x;
       double Q[2] = {0, 0};
       bool accepted = false, inverted = true;
       double alpha = 1;
-      for (; alpha > 1e-4; alpha *= 0.5) {
-        for (Eigen::Index n = 0; n < x.cols(); ++n)
-          y.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
-        for (int c = 0; c < nv; ++c) Q[c] = P[c] + alpha * dP[c];
-        const Stopwatch ta;
-        // The full step usually succeeds: assemble its tangent right away.
-        const bool ok = evaluate(y, Q, alpha == 1, trial);
-        rep.assembly_seconds += ta.seconds();
-        inverted = inverted && !ok;
-        if (!ok && mech.solid().inverted_cell() >= 0 && inversions++ == 0)
-          first_cell = mech.solid().inverted_cell();
-        if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
-          accepted = true;
-          break;
+      for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
+        if (attempt == 1) {
+          // The mixed pressure's tangent (heart/mech/solid.h) is the Jacobian of R only at the
+          // state it was linearised at, and its direction can miss a descent of |R| elsewhere:
+          // once more with the exact tangent at x.
+          mech.solid().reset_linearisation();
+          const Stopwatch tr;
+          evaluate(x, P, true, res);
+          rep.assembly_seconds += tr.seconds();
+        }
+        std::vector<mech::LowRankTerm> terms;
+        Eigen::VectorXd rhs = -res.R;
+        double w[2];
+        for (int c = 0; c < nv; ++c) {
+          w[c] = 1 / (dt * res.dq[c]);
+          rhs -= w[c] * res.r[c] * res.G[c];
+          terms.push_back({res.G[c], w[c]});
+        }
+        const Eigen::VectorXd dx_free = solver.solve_tangent(rhs, terms, rep);
+        const Eigen::VectorXd dx = mech.matrix().extend(dx_free);
+        double dP[2];
+        for (int c = 0; c < nv; ++c) dP[c] = w[c] * (-res.r[c] - res.G[c].dot(dx_free));
+        // Backtracking on the merit |R|^2/tol^2 + sum r^2/tol^2.
+        for (alpha = 1; alpha > 1e-4; alpha *= 0.5) {
+          for (Eigen::Index n = 0; n < x.cols(); ++n)
+            y.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
+          for (int c = 0; c < nv; ++c) Q[c] = P[c] + alpha * dP[c];
+          const Stopwatch ta;
+          // The full step usually succeeds: assemble its tangent right away.
+          const bool ok = evaluate(y, Q, alpha == 1, trial);
+          rep.assembly_seconds += ta.seconds();
+          inverted = inverted && !ok;
+          if (!ok && mech.solid().inverted_cell() >= 0 && inversions++ == 0)
+            first_cell = mech.solid().inverted_cell();
+          if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
+            accepted = true;
+            break;
+          }
         }
       }
       if (!accepted)

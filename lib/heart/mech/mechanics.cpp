@@ -1,5 +1,7 @@
 #include "heart/mech/mechanics.h"
 
+#include <utility>
+
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Dense>
@@ -211,6 +213,13 @@ std::vector<double> lumped_mass(const TetMesh& mesh, double density) {
 NewtonReport StaticSolver::dynamic_step(Points& x, const Inertia& inertia) {
   problem_.set_inertia(&inertia);
   Points trial = x;
+  // Precise directions: a time step starts next to its solution, where a loose first direction
+  // saves nothing and can leave the residual at its round-off noise, just above the floor.
+  struct Restore {
+    double& value;
+    double saved;
+    ~Restore() { value = saved; }
+  } restore{options_.forcing_max, std::exchange(options_.forcing_max, 0.0)};
   NewtonReport report = newton(trial, 1.0);
   problem_.set_inertia(nullptr);
   if (!report.converged) {
@@ -283,8 +292,9 @@ std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
 
 Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
                                             const std::vector<LowRankTerm>& low_rank,
-                                            NewtonReport& report) {
+                                            NewtonReport& report, double tolerance) {
   const Stopwatch start;
+  if (tolerance <= 0) tolerance = options_.cg_tolerance;
   const BlockMatrix& K = problem_.matrix();
   Eigen::VectorXd dx;
   // The tangent changes little from one Newton iteration (and load step) to the next: CG
@@ -313,7 +323,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       x += a * p;
       r -= a * Ap;
       ++report.cg_iterations;
-      if (r.norm() <= options_.cg_tolerance * bnorm) {
+      if (r.norm() <= tolerance * bnorm) {
         converged = true;
         break;
       }
@@ -380,6 +390,24 @@ double StaticSolver::load_scale() {
   return load_scale_;
 }
 
+double StaticSolver::forcing(const std::vector<double>& residuals, double target) {
+  if (options_.forcing_max <= 0) return options_.cg_tolerance;
+  // Eisenstat and Walker (1996), choice 2 with gamma 0.9 and exponent 2, and their safeguard
+  // against a sudden drop; capped by forcing_max, and not tighter than the last step needs.
+  const double r = residuals.back();
+  double eta = options_.forcing_max;
+  if (residuals.size() >= 2) {
+    const double ratio = r / residuals[residuals.size() - 2];
+    eta = 0.9 * ratio * ratio;
+    const double safeguard = 0.9 * forcing_ * forcing_;
+    if (safeguard > 0.1) eta = std::max(eta, safeguard);
+  }
+  eta = std::min(eta, options_.forcing_max);
+  eta = std::max(eta, 0.5 * target / r);
+  forcing_ = std::max(std::min(eta, options_.forcing_max), options_.cg_tolerance);
+  return forcing_;
+}
+
 NewtonReport StaticSolver::newton(Points& x, double lambda) {
   NewtonReport report;
   const double floor = options_.load_tolerance * load_scale();
@@ -417,7 +445,9 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
       problem_.evaluate(x, lambda, nullptr, true);
       report.assembly_seconds += start.seconds();
     }
-    const Eigen::VectorXd dx = K.extend(linear_solve(-R, report));
+    // Round-off is no target to aim at loosely: a step must land below it.
+    const double eta = forcing(report.residuals, std::max(options_.residual_tolerance * r0, floor));
+    const Eigen::VectorXd dx = K.extend(linear_solve(-R, report, eta));
     const Eigen::VectorXd dx_free = K.restrict(dx);
     // s(alpha) = dx . R(x + alpha dx), the energy's slope along dx for conservative problems;
     // s(0) < 0 for a descent direction.

@@ -102,6 +102,10 @@ struct NewtonOptions {
   // Relative residual at which those iterations stop: an inexact Newton direction, which the
   // nonlinear tolerances above then judge.
   double cg_tolerance = 1e-11;
+  // Static Newton: the CG tolerance follows the residual's decrease (Eisenstat and Walker's
+  // forcing term, at most this, at least cg_tolerance): loose far from the solution, where a
+  // precise direction is wasted, tight as Newton converges. 0: always cg_tolerance.
+  double forcing_max = 0.1;
 };
 
 struct NewtonReport {
@@ -179,18 +183,23 @@ class StaticSolver {
   // problem: CG on the last factor while it converges fast, else a fresh factorisation
   // (Cholesky, shifted Cholesky if indefinite, LU if non-symmetric); the low-rank terms by
   // Woodbury. For Newton iterations built outside this class (the beat's pressures).
+  // tolerance: CG's relative residual on the old factor (<= 0: options().cg_tolerance).
   Eigen::VectorXd solve_tangent(const Eigen::VectorXd& rhs, const std::vector<LowRankTerm>& terms,
-                                NewtonReport& report);
+                                NewtonReport& report, double tolerance = 0);
   // The counters of solve_tangent calls made from outside, added to the totals.
   void count(const NewtonReport& report) { totals_.add(report); }
   const SolverTotals& totals() const { return totals_; }
   double factor_nonzeros() { return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0; }
 
  private:
-  Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report) {
-    return solve_tangent(rhs, {}, report);
+  Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report,
+                               double tolerance = 0) {
+    return solve_tangent(rhs, {}, report, tolerance);
   }
   double load_scale();
+  // The CG tolerance of the next static Newton direction, from the residual history and the
+  // residual the step must reach.
+  double forcing(const std::vector<double>& residuals, double target);
 
   Mechanics& problem_;
   NewtonOptions options_;
@@ -199,6 +208,7 @@ class StaticSolver {
   SolverTotals totals_;
   bool reusable_factor_ = false;
   double shift_ = 0;
+  double forcing_ = 0;  // the last forcing term
   double load_scale_ = -1;
 };
 

@@ -199,6 +199,36 @@ void Solid::cache_blocks(const BlockMatrix& K) const {
   cached_for_ = K.pattern_id();
 }
 
+void Solid::iterate_pressures(const Points& x, std::vector<double>& cell,
+                              std::vector<double>& node) const {
+  const std::size_t nc = mesh_.tets.size();
+  const bool nodal = options_.volume == VolumeTreatment::nodal;
+  const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
+  const Volumetric vol{options_.bulk_modulus};
+  const bool linear =
+      options_.pressure == PressureIterate::mixed && linearised_at_.cols() == x.cols();
+  std::vector<double> v(nc);
+  parallel_for(nc, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t c = begin; c < end; ++c) {
+      const auto& t = mesh_.tets[c];
+      if (!linear) {
+        v[c] = deformation_gradient(x, c).determinant() * volume_[c];
+        continue;
+      }
+      v[c] = linear_volume_[c];
+      for (int a = 0; a < 4; ++a)
+        v[c] += linear_gradient_[c].col(a).dot(x.col(t[a]) - linearised_at_.col(t[a]));
+    }
+  });
+  cell.resize(nc);
+  for (std::size_t c = 0; c < nc; ++c) cell[c] = ew * vol.dU(v[c] / volume_[c]);
+  node.assign(nodal ? nodes() : 0, 0.0);
+  if (!nodal) return;
+  for (std::size_t c = 0; c < nc; ++c)
+    for (int a : mesh_.tets[c]) node[a] += v[c] / 4;
+  for (std::size_t n = 0; n < node.size(); ++n) node[n] = nw * vol.dU(node[n] / node_volume_[n]);
+}
+
 double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
                        double active_scale) const {
   const std::size_t nc = mesh_.tets.size();
@@ -236,9 +266,12 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       dU[n] = nw * vol.dU(Jn);
     }
   }
+  std::vector<double> geometric_cell, geometric_node;  // the pressures of the tangent
+  if (K) iterate_pressures(x, geometric_cell, geometric_node);
   // Per cell, into per-cell buffers (so that the sums do not depend on the number of threads).
-  // dv_a = dv_e/dx_a = v_e F^-T g_a.
-  std::vector<Eigen::Matrix<double, 3, 4>> dv(nodal && K ? nc : 0);
+  // dv_a = dv_e/dx_a = v_e F^-T g_a, and v_e (kept for the next tangent's linearisation).
+  std::vector<Eigen::Matrix<double, 3, 4>> dv(K ? nc : 0);
+  std::vector<double> cell_volume(K ? nc : 0);
   cell_energy_.resize(nc);
   if (force) cell_force_.resize(nc);
   if (K) cell_tangent_.resize(nc);
@@ -253,7 +286,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       }
       const double v = J * volume_[c];
       const Eigen::Matrix<double, 3, 4> dvc = v * F.inverse().transpose() * grad_[c].transpose();
-      if (!dv.empty()) dv[c] = dvc;
+      if (K) dv[c] = dvc, cell_volume[c] = v;
       // Isochoric passive part and active stress.
       const Eigen::Matrix3d C = F.transpose() * F;
       static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
@@ -308,6 +341,10 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
         Ke = V0 * B.transpose() * CC * B;
         const Eigen::Matrix3d Sm = from_voigt(S);
         const double d2 = ew * vol.d2U(J) / V0;
+        const double p =
+            geometric_cell[c] + (nodal ? 0.25 * (geometric_node[t[0]] + geometric_node[t[1]] +
+                                                 geometric_node[t[2]] + geometric_node[t[3]])
+                                       : 0.0);
         for (int a = 0; a < 4; ++a)
           for (int b = 0; b < 4; ++b) {
             // Geometric stiffness of S, the element's own U'' / V0 d_a d_b', and the
@@ -315,7 +352,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
             const Eigen::Vector3d aa = dvc.col(a) / v, ab = dvc.col(b) / v;
             Ke.block<3, 3>(3 * a, 3 * b) += V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3 +
                                             d2 * dvc.col(a) * dvc.col(b).transpose() +
-                                            w * v * (aa * ab.transpose() - ab * aa.transpose());
+                                            p * v * (aa * ab.transpose() - ab * aa.transpose());
           }
       }
     }
@@ -356,6 +393,11 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
         terms.s[n] = nw * vol.d2U(vn[n] / node_volume_[n]) / node_volume_[n];
       }
     });
+  }
+  if (K && options_.pressure == PressureIterate::mixed) {
+    linearised_at_ = x;
+    linear_volume_ = std::move(cell_volume);
+    linear_gradient_ = std::move(dv);
   }
   return energy;
 }

@@ -37,12 +37,16 @@ class FibreStress {
   virtual void stress(int cell, double e1d, double& sigma, double& dsigma) const = 0;
 };
 
+// The pressure in the tangent's geometric stiffness (see Solid::evaluate).
+enum class PressureIterate { mixed, displacement };
+
 struct SolidOptions {
   VolumeTreatment volume = VolumeTreatment::nodal;
   double bulk_modulus = 0;  // K of U(J) = K/2 (J - 1)^2, Pa
   // nodal only: the share of the volumetric energy kept per element, which stiffens the
   // nodal-pressure tetrahedron's soft modes (0: pure Bonet-Burton).
   double element_fraction = 0;
+  PressureIterate pressure = PressureIterate::mixed;
 };
 
 // Where a solid takes its fibres: one per cell (the cell array `fibre`), or one per point of
@@ -67,8 +71,19 @@ class Solid final : public SolidBody {
   int nodes() const override { return static_cast<int>(mesh_.points.cols()); }
   const Points& reference() const override { return mesh_.points; }
   void add_pattern(BlockPattern& pattern) const override;
+  // The forces are always dPi/dx. The tangent is d2Pi/dx2 but for the pressure p = U'(J) in
+  // the volumetric geometric stiffness p v (a_a a_b' - a_b a_a'): with PressureIterate::mixed
+  // it is the pressure of Newton's method on the mixed form (x, p), the pressure an unknown
+  // condensed per node (per cell for the element treatment): p = U'(J_lin), J_lin the
+  // Jacobian linearised at the state of the last tangent, J(x_k) + dJ/dx(x_k) (x - x_k). It
+  // equals d2Pi/dx2 where a tangent was last evaluated (so at a Newton solution), and the
+  // converged states are the same. Away from them, J(x) - 1 carries the O(|dx|^2) error of a
+  // linearised step times K >> the shear modulus, which made the geometric stiffness of the
+  // displacement form indefinite far from equilibrium (problem 2: nodal pressures of 300 kPa
+  // under 1.4 kPa of cavity pressure in a predicted state); see the README.
   double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
                   double active_scale = 1) const override;
+  void reset_linearisation() const override { linearised_at_.resize(3, 0); }
   int inverted_cell() const override { return inverted_cell_; }
   Eigen::Vector3d cell_centre(int cell) const override;
 
@@ -107,6 +122,14 @@ class Solid final : public SolidBody {
   mutable std::vector<int> element_blocks_, patch_blocks_;  // cached for the last matrix seen
   mutable std::uint64_t cached_for_ = 0;                    // BlockMatrix::pattern_id of the cache
   mutable int inverted_cell_ = -1;
+  // The state of the last tangent, for PressureIterate::mixed: x_k, the cell volumes v_e and
+  // their gradients dv_e/dx_a there.
+  mutable Points linearised_at_;
+  mutable std::vector<double> linear_volume_;
+  mutable std::vector<Eigen::Matrix<double, 3, 4>> linear_gradient_;
+  // Per cell and per node (nodal treatment), the pressures of the geometric stiffness at x.
+  void iterate_pressures(const Points& x, std::vector<double>& cell,
+                         std::vector<double>& node) const;
   // Per-cell results of the parallel loop of evaluate, kept to avoid reallocating them.
   mutable std::vector<double> cell_energy_;
   mutable std::vector<Eigen::Matrix<double, 12, 1>> cell_force_;

@@ -28,6 +28,9 @@ class SolidBody {
                           double active_scale = 1) const = 0;
   // The energy is exact (the line search may use it).
   virtual bool conservative() const = 0;
+  // For solids whose tangent is linearised at an earlier state (Solid's mixed pressure): the
+  // next tangent is d2Pi/dx2 at its own state.
+  virtual void reset_linearisation() const {}
   // After an evaluate that returned +inf: the lowest-numbered inverted cell, or -1.
   virtual int inverted_cell() const = 0;
   virtual Eigen::Vector3d cell_centre(int cell) const = 0;  // reference barycentre, m

@@ -129,12 +129,18 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
       p.c2 = m.quantity("c2", "kPa", 0, 1e6);
     }
   }
+  bool pressure_given = false;
   {
     Reader v(top.node("volume"), source, "volume.");
     p.treatment = v.text("treatment", {"nodal", "element"}) == "nodal" ? VolumeTreatment::nodal
                                                                        : VolumeTreatment::element;
     p.bulk_modulus = v.quantity("K", "kPa", 1e-6, 1e9);
     p.element_fraction = v.quantity("element_fraction", "1", 0, 1, 0.0);
+    pressure_given = v.has("pressure");
+    if (pressure_given)
+      p.pressure = v.text("pressure", {"mixed", "displacement"}) == "mixed"
+                       ? PressureIterate::mixed
+                       : PressureIterate::displacement;
   }
   if (top.has("element")) {
     p.quadratic = top.text("element", {"linear", "quadratic"}) == "quadratic";
@@ -145,6 +151,11 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
           source);
     if (p.quadratic && p.element_fraction != 0)
       fail_input("{}: 'volume.element_fraction' belongs to the nodal treatment", source);
+    if (p.quadratic && pressure_given)
+      fail_input(
+          "{}: 'volume.pressure' belongs to linear cells (the quadratic ones take the "
+          "displacement form)",
+          source);
   }
   if (top.has("fibres")) {
     p.fibres = top.text("fibres", {"cells", "points"}) == "points" ? FibreSampling::points
@@ -219,6 +230,7 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
     if (n.has("max_iterations")) p.newton.max_iterations = n.integer("max_iterations", 1, 1000);
     if (n.has("reuse_iterations"))
       p.newton.reuse_iterations = n.integer("reuse_iterations", 0, 1000);
+    p.newton.forcing_max = n.quantity("forcing", "1", 0, 0.9, p.newton.forcing_max);
   }
   if (p.cavity_tag == 0)
     for (const auto& s : p.stages)
@@ -264,8 +276,9 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     if (active) q->set_active_tension(unit_tension);
     solid = std::move(q);
   } else {
-    auto l = std::make_unique<Solid>(mesh, law, frames,
-                                     SolidOptions{p.treatment, p.bulk_modulus, p.element_fraction});
+    auto l = std::make_unique<Solid>(
+        mesh, law, frames,
+        SolidOptions{p.treatment, p.bulk_modulus, p.element_fraction, p.pressure});
     if (active) l->set_active_tension(unit_tension);
     solid = std::move(l);
   }

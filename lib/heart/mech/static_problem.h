@@ -4,8 +4,10 @@
 // probe points to report. heart-simulate --static runs it.
 //
 //   material: {law: guccione, C: 10 kPa, bf: 1, bt: 1, bfs: 1}   # or mooney_rivlin: c1, c2
-//   volume: {treatment: nodal, K: 10 MPa, element_fraction: 0}
-//                                              # nodal (Bonet-Burton) or element (plain P1)
+//   volume: {treatment: nodal, K: 10 MPa, element_fraction: 0, pressure: mixed}
+//                                              # nodal (Bonet-Burton) or element (plain P1);
+//                                              # the tangent's pressure: mixed (Newton on
+//                                              # x and p) or displacement (U'(J) at x)
 //   element: linear                            # or quadratic: 10-node cells on the mesh's
 //                                              # edges, one mean dilatation per cell (P2-P0;
 //                                              # treatment: element)
@@ -20,9 +22,12 @@
 //   stages:                                    # each ramps linearly from the previous values
 //     - {steps: 40, cavity_pressure: 10 kPa, face_pressure: 0, active_tension: 0}
 //   probes: {endo_apex: [0, 0, -17]}           # mm; the nearest mesh node is reported
-//   newton: {tolerance: 1e-9, max_iterations: 25, reuse_iterations: 12}
+//   newton: {tolerance: 1e-9, max_iterations: 25, reuse_iterations: 12, forcing: 0.1}
 //                                              # reuse: CG iterations on the last factor
-//                                              # before refactorising (0: always refactorise)
+//                                              # before refactorising (0: always refactorise);
+//                                              # forcing: the loosest CG tolerance of the
+//                                              # Eisenstat-Walker forcing term (0: always
+//                                              # the tight one)
 #include <array>
 #include <filesystem>
 #include <string>
@@ -49,6 +54,7 @@ struct StaticProblem {
   FibreSampling fibres = FibreSampling::cells;
   double bulk_modulus = 0;  // Pa
   double element_fraction = 0;
+  PressureIterate pressure = PressureIterate::mixed;
   std::vector<int> fixed_tags;
   std::vector<std::pair<int, std::array<bool, 3>>> fixed_components;  // tag, x y z held
   std::vector<std::pair<int, double>> springs;                        // tag, Pa/m per area
