@@ -47,6 +47,7 @@ Eigen::MatrixXd dense(const BlockMatrix& K) {
 
 void check(Mechanics& problem, const Points& x, double lambda) {
   BlockMatrix& K = problem.matrix();
+  problem.solid().reset_linearisation();  // d2Pi/dx2 at x itself
   Eigen::VectorXd R;
   ASSERT_TRUE(std::isfinite(problem.evaluate(x, lambda, &R, true))) << "an element inverts";
   const Eigen::MatrixXd A = dense(K);
@@ -78,6 +79,32 @@ void check(Mechanics& problem, const Points& x, double lambda) {
   EXPECT_LT(tangent_err, 1e-5 * A.cwiseAbs().maxCoeff());
 }
 
+// Linearised at x0 and evaluated at x1, the mixed pressure's tangent differs from d2Pi/dx2
+// only through the linearised volume's error, O(|x1 - x0|^2); linearised at x1 itself, it is
+// d2Pi/dx2. exact: the same solid with PressureIterate::displacement. amplitude: of the random
+// start and step, m.
+void expect_second_order_linearisation(const SolidBody& mixed, const SolidBody& exact,
+                                       const Constraints& constraints, double amplitude) {
+  Mechanics pm(mixed, constraints, {}, {}), pe(exact, constraints, {}, {});
+  const Points x0 = perturbed(mixed.reference(), amplitude, 3);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-amplitude, amplitude);
+  const Points d = Points::NullaryExpr(3, mixed.nodes(), [&]() { return u(rng); });
+  auto gap = [&](double t, bool relinearise) {
+    const Points x1 = x0 + t * d;
+    pm.evaluate(x0, 1, nullptr, true);
+    if (relinearise) pm.evaluate(x1, 1, nullptr, true);
+    pm.evaluate(x1, 1, nullptr, true);
+    pe.evaluate(x1, 1, nullptr, true);
+    const Eigen::MatrixXd A = dense(pm.matrix()), B = dense(pe.matrix());
+    return (A - B).norm() / B.norm();
+  };
+  const double g1 = gap(1, false), g2 = gap(0.5, false);
+  EXPECT_GT(g1, 1e-8);
+  EXPECT_NEAR(g1 / g2, 4, 0.5);
+  EXPECT_LT(gap(1, true), 1e-13);
+}
+
 struct Fixture {
   phantom::TaggedMesh land = phantom::land_ellipsoid(1);
   Constraints constraints;
@@ -101,32 +128,13 @@ TEST(Solid, ForcesAndTangentMatchFiniteDifferences) {
 }
 
 TEST(Solid, MixedPressureTangentIsLinearisedToSecondOrder) {
-  // Linearised at x0 and evaluated at x1, the mixed pressure's tangent differs from d2Pi/dx2
-  // only through J_lin - J(x1) = O(|x1 - x0|^2); linearised at x1 itself, it is d2Pi/dx2.
   for (VolumeTreatment v : {VolumeTreatment::nodal, VolumeTreatment::element}) {
     Fixture fx;
     const auto& m = fx.land.mesh;
     const auto law = std::make_shared<Guccione>(2e3, 8, 2, 4);
     const Solid mixed(m, law, frames(m), {v, 2e5, 0, PressureIterate::mixed});
     const Solid exact(m, law, frames(m), {v, 2e5, 0, PressureIterate::displacement});
-    Mechanics pm(mixed, fx.constraints, {}, {}), pe(exact, fx.constraints, {}, {});
-    const Points x0 = perturbed(m.points, 2e-5, 3);
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-2e-5, 2e-5);
-    const Points d = Points::NullaryExpr(3, m.points.cols(), [&]() { return u(rng); });
-    auto gap = [&](double t, bool relinearise) {
-      const Points x1 = x0 + t * d;
-      pm.evaluate(x0, 1, nullptr, true);
-      if (relinearise) pm.evaluate(x1, 1, nullptr, true);
-      pm.evaluate(x1, 1, nullptr, true);
-      pe.evaluate(x1, 1, nullptr, true);
-      const Eigen::MatrixXd A = dense(pm.matrix()), B = dense(pe.matrix());
-      return (A - B).norm() / B.norm();
-    };
-    const double g1 = gap(1, false), g2 = gap(0.5, false);
-    EXPECT_GT(g1, 1e-8);
-    EXPECT_NEAR(g1 / g2, 4, 0.5);
-    EXPECT_LT(gap(1, true), 1e-13);
+    expect_second_order_linearisation(mixed, exact, fx.constraints, 2e-5);
   }
 }
 
@@ -351,6 +359,15 @@ std::vector<Eigen::Matrix3d> frames(std::size_t n) {
 }
 
 }  // namespace
+
+TEST(QuadraticSolid, MixedPressureTangentIsLinearisedToSecondOrder) {
+  QuadraticFixture fx;
+  const std::size_t nc = fx.mesh.cells.size();
+  const auto law = std::make_shared<Guccione>(2e3, 8, 2, 4);
+  const QuadraticSolid mixed(fx.mesh, law, frames(nc), 2e5, PressureIterate::mixed);
+  const QuadraticSolid exact(fx.mesh, law, frames(nc), 2e5, PressureIterate::displacement);
+  expect_second_order_linearisation(mixed, exact, fx.constraints, 1e-5);
+}
 
 TEST(QuadraticSolid, ForcesAndTangentMatchFiniteDifferences) {
   QuadraticFixture fx;

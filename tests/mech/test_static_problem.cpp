@@ -68,9 +68,6 @@ TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
   expect_refused(std::string(kP2) + "fibres: points\n", "takes 'element: quadratic'");
   expect_refused(std::string(kP2) + "fibres: nodes\n", "expected one of");
   expect_refused(std::string(kP2) + "newton: {forcing: 1}\n", "newton.forcing");
-  std::string quadratic = std::string(kP2) + "element: quadratic\n";
-  quadratic.replace(quadratic.find("nodal"), 5, "element, pressure: mixed");
-  expect_refused(quadratic, "'volume.pressure' belongs to linear cells");
 }
 
 TEST(StaticProblem, LandProblem2CoarseRegression) {

@@ -43,8 +43,13 @@ Eigen::Matrix<double, 3, 10> cell_positions(const Points& x, const QuadraticTet&
 }  // namespace
 
 QuadraticSolid::QuadraticSolid(const QuadraticMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
-                               std::vector<Eigen::Matrix3d> frames, double bulk_modulus)
-    : mesh_(mesh), law_(std::move(law)), frames_(std::move(frames)), bulk_modulus_(bulk_modulus) {
+                               std::vector<Eigen::Matrix3d> frames, double bulk_modulus,
+                               PressureIterate pressure)
+    : mesh_(mesh),
+      law_(std::move(law)),
+      frames_(std::move(frames)),
+      bulk_modulus_(bulk_modulus),
+      pressure_(pressure) {
   const std::size_t nc = mesh.cells.size();
   if (!(bulk_modulus > 0)) fail_input("the bulk modulus K must be positive");
   if (frames_.size() == 4 * nc && nc > 0)
@@ -104,6 +109,12 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
   auto& Ke = cell_tangent_;
   if (force) fe.resize(std::min(nc, kChunk));
   if (K) Ke.resize(std::min(nc, kChunk));
+  const bool mixed = K && pressure_ == PressureIterate::mixed;
+  const bool linear = mixed && linearised_at_.cols() == x.cols();
+  if (mixed) {
+    next_volume_.resize(nc);
+    next_gradient_.resize(nc);
+  }
   std::atomic<bool> invalid{false};
   for (std::size_t first = 0; first < nc; first += kChunk) {
     const std::size_t last = std::min(nc, first + kChunk);
@@ -152,6 +163,19 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
           dv += w * J[q] * A[q];
         }
         const double p = vol.dU(Jbar);
+        double p_tangent = p;  // the mixed iterate's pressure
+        if (mixed) {
+          next_volume_[c] = v;
+          next_gradient_[c] = dv;
+        }
+        if (linear) {
+          double v_lin = linear_volume_[c];
+          for (int a = 0; a < 10; ++a) {
+            const int node = mesh_.cells[c][a];
+            v_lin += linear_gradient_[c].col(a).dot(x.col(node) - linearised_at_.col(node));
+          }
+          p_tangent = vol.dU(v_lin / V0);
+        }
         Vec30 f = Vec30::Zero();
         Mat30 T = Mat30::Zero();
         for (int q = 0; q < 4; ++q) {
@@ -164,7 +188,7 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
             T.noalias() += w * B.transpose() * CC[q] * B;
             const Eigen::Matrix<double, 10, 10> geo =
                 w * G[q] * from_voigt(S[q]) * G[q].transpose();
-            const double pw = p * w * J[q];
+            const double pw = p_tangent * w * J[q];
             for (int a = 0; a < 10; ++a)
               for (int b = 0; b < 10; ++b)
                 T.block<3, 3>(3 * a, 3 * b) +=
@@ -210,6 +234,11 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
         }
     }
     return kInf;
+  }
+  if (mixed) {
+    linearised_at_ = x;
+    std::swap(linear_volume_, next_volume_);
+    std::swap(linear_gradient_, next_gradient_);
   }
   double total = 0;
   for (double e : energy) total += e;

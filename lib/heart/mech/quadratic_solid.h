@@ -13,7 +13,9 @@
 // quadratic element's own pattern, symmetric, without the 2-ring fill of the nodal-pressure
 // linear tetrahedron. Quadratic displacements also bend without the linear tetrahedron's
 // shear stiffness. Active stress as in heart/mech/solid.h: S_a = T_a f0 (x) f0, T_a per cell,
-// f0 per cell or per point.
+// f0 per cell or per point. The tangent's pressure (the p of p d2v_e/dx2) is by default the
+// mixed Newton iterate U'(v_lin / V_e), v_lin linearised at the last tangent's state, as the
+// linear solid's (heart/mech/solid.h).
 #include <memory>
 #include <vector>
 
@@ -29,7 +31,8 @@ class QuadraticSolid final : public SolidBody {
   // tension: one per cell, or one per point of the 4-point rule at 4 c + q (fibre_frames with
   // FibreSampling::points). InputError for an inverted or degenerate cell or a bad K.
   QuadraticSolid(const QuadraticMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
-                 std::vector<Eigen::Matrix3d> frames, double bulk_modulus);
+                 std::vector<Eigen::Matrix3d> frames, double bulk_modulus,
+                 PressureIterate pressure = PressureIterate::mixed);
 
   int nodes() const override { return static_cast<int>(mesh_.points.cols()); }
   const Points& reference() const override { return mesh_.points; }
@@ -37,6 +40,7 @@ class QuadraticSolid final : public SolidBody {
   double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
                   double active_scale = 1) const override;
   bool conservative() const override { return true; }
+  void reset_linearisation() const override { linearised_at_.resize(3, 0); }
   int inverted_cell() const override { return inverted_cell_; }
   Eigen::Vector3d cell_centre(int cell) const override;
 
@@ -55,6 +59,12 @@ class QuadraticSolid final : public SolidBody {
   mutable std::vector<int> blocks_;                // per cell, its 100 block indices
   mutable std::uint64_t cached_for_ = 0;
   mutable int inverted_cell_ = -1;
+  PressureIterate pressure_;
+  // The last tangent's state (x_k, v_e and dv_e/dx there), and the one being evaluated.
+  using VolumeGradient = Eigen::Matrix<double, 3, 10>;
+  mutable Points linearised_at_;
+  mutable std::vector<double> linear_volume_, next_volume_;
+  mutable std::vector<VolumeGradient> linear_gradient_, next_gradient_;
   // Per-cell forces and tangents of one chunk of cells, between evaluation and scatter.
   using Vec30 = Eigen::Matrix<double, 30, 1>;
   using Mat30 = Eigen::Matrix<double, 30, 30>;

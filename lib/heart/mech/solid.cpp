@@ -286,7 +286,10 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       }
       const double v = J * volume_[c];
       const Eigen::Matrix<double, 3, 4> dvc = v * F.inverse().transpose() * grad_[c].transpose();
-      if (K) dv[c] = dvc, cell_volume[c] = v;
+      if (K) {
+        dv[c] = dvc;
+        cell_volume[c] = v;
+      }
       // Isochoric passive part and active stress.
       const Eigen::Matrix3d C = F.transpose() * F;
       static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();

@@ -37,9 +37,6 @@ class FibreStress {
   virtual void stress(int cell, double e1d, double& sigma, double& dsigma) const = 0;
 };
 
-// The pressure in the tangent's geometric stiffness (see Solid::evaluate).
-enum class PressureIterate { mixed, displacement };
-
 struct SolidOptions {
   VolumeTreatment volume = VolumeTreatment::nodal;
   double bulk_modulus = 0;  // K of U(J) = K/2 (J - 1)^2, Pa

@@ -15,6 +15,10 @@ namespace heart::mech {
 // InputError naming `cell` if it is inverted or degenerate.
 TetGeometry reference_geometry(const Eigen::Matrix<double, 3, 4>& X, std::size_t cell);
 
+// The pressure in a solid's volumetric geometric stiffness: that of Newton's method on the
+// mixed form (x, p), the pressure condensed (Solid::evaluate says why), or U'(J(x)).
+enum class PressureIterate { mixed, displacement };
+
 class SolidBody {
  public:
   virtual ~SolidBody() = default;

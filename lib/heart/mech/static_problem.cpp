@@ -129,15 +129,13 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
       p.c2 = m.quantity("c2", "kPa", 0, 1e6);
     }
   }
-  bool pressure_given = false;
   {
     Reader v(top.node("volume"), source, "volume.");
     p.treatment = v.text("treatment", {"nodal", "element"}) == "nodal" ? VolumeTreatment::nodal
                                                                        : VolumeTreatment::element;
     p.bulk_modulus = v.quantity("K", "kPa", 1e-6, 1e9);
     p.element_fraction = v.quantity("element_fraction", "1", 0, 1, 0.0);
-    pressure_given = v.has("pressure");
-    if (pressure_given)
+    if (v.has("pressure"))
       p.pressure = v.text("pressure", {"mixed", "displacement"}) == "mixed"
                        ? PressureIterate::mixed
                        : PressureIterate::displacement;
@@ -151,11 +149,6 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
           source);
     if (p.quadratic && p.element_fraction != 0)
       fail_input("{}: 'volume.element_fraction' belongs to the nodal treatment", source);
-    if (p.quadratic && pressure_given)
-      fail_input(
-          "{}: 'volume.pressure' belongs to linear cells (the quadratic ones take the "
-          "displacement form)",
-          source);
   }
   if (top.has("fibres")) {
     p.fibres = top.text("fibres", {"cells", "points"}) == "points" ? FibreSampling::points
@@ -272,7 +265,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   const std::vector<double> unit_tension(mesh.tets.size(), 1.0);
   if (p.quadratic) {
     quadratic = quadratic_mesh(mesh);
-    auto q = std::make_unique<QuadraticSolid>(*quadratic, law, frames, p.bulk_modulus);
+    auto q = std::make_unique<QuadraticSolid>(*quadratic, law, frames, p.bulk_modulus, p.pressure);
     if (active) q->set_active_tension(unit_tension);
     solid = std::move(q);
   } else {
