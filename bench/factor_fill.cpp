@@ -10,6 +10,9 @@
 // LL') against the mixed element's saddle-point matrix [A B; B' -C] (A the P1 tangent, B the
 // divergence of each cell, C a pressure Laplacian h^2/mu plus the mass over K, as a MINI
 // element's condensed bubbles give) by UMFPACK's LU and by CHOLMOD's simplicial LDL'.
+// Built with MUMPS (Debian's libmumps-seq-dev, found at configure time), --time also times
+// MUMPS's symmetric indefinite LDL' (sequential, METIS ordering) of the same saddle-point
+// matrix, and its solve against CHOLMOD's.
 // Usage: factor_fill mesh.vtu [--time]   (run by bench/factor_fill.sh)
 #include <Eigen/CholmodSupport>
 #include <Eigen/LU>
@@ -25,6 +28,10 @@
 #include "heart/io/vtk_files.h"
 #include "heart/linalg/sparse_cholesky.h"
 #include "heart/mech/solid.h"
+
+#ifdef HEART_HAVE_MUMPS
+#include <dmumps_c.h>
+#endif
 
 namespace {
 
@@ -105,6 +112,62 @@ void time_factorisation(const char* name, Solver& solver, const Eigen::SparseMat
   std::printf("%-28s %8.2f s   residual %.1e\n", name, seconds, (M * x - b).norm() / b.norm());
 }
 
+// Seconds of a triangular solve pair with a factorisation.
+template <class Solver>
+double solve_seconds(const Solver& solver, Eigen::Index n) {
+  Eigen::VectorXd b = Eigen::VectorXd::Ones(n);
+  Stopwatch clock;
+  for (int i = 0; i < 10; ++i) b = solver.solve(b);
+  return clock.seconds() / 10;
+}
+
+#ifdef HEART_HAVE_MUMPS
+// MUMPS's LDL' of a symmetric matrix (lower triangle given): one analysis, one numeric
+// factorisation, one solve, timed apart.
+void time_mumps(const char* name, const Eigen::SparseMatrix<double>& M) {
+  DMUMPS_STRUC_C id{};
+  id.job = -1;
+  id.par = 1;
+  id.sym = 2;                 // general symmetric (indefinite)
+  id.comm_fortran = -987654;  // MUMPS's USE_COMM_WORLD, for the sequential library
+  dmumps_c(&id);
+  id.icntl[0] = id.icntl[1] = id.icntl[2] = -1;  // no messages
+  id.icntl[3] = 0;
+  id.icntl[6] = 5;  // METIS
+  std::vector<MUMPS_INT> rows, cols;
+  std::vector<double> values;
+  for (int c = 0; c < M.outerSize(); ++c)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(M, c); it; ++it)
+      if (it.row() >= c) {
+        rows.push_back(static_cast<MUMPS_INT>(it.row() + 1));
+        cols.push_back(c + 1);
+        values.push_back(it.value());
+      }
+  id.n = static_cast<MUMPS_INT>(M.rows());
+  id.nnz = static_cast<MUMPS_INT8>(values.size());
+  id.irn = rows.data();
+  id.jcn = cols.data();
+  id.a = values.data();
+  id.job = 1;
+  dmumps_c(&id);
+  Stopwatch clock;
+  id.job = 2;
+  dmumps_c(&id);
+  const double factor = clock.seconds();
+  const Eigen::VectorXd b = Eigen::VectorXd::Ones(M.rows());
+  Eigen::VectorXd x = b;
+  id.rhs = x.data();
+  clock = Stopwatch();
+  id.job = 3;
+  dmumps_c(&id);
+  const double solve = clock.seconds();
+  std::printf("%-28s %8.2f s   residual %.1e   solve %.3f s   %.3g Gflop   status %d\n", name,
+              factor, (M * x - b).norm() / b.norm(), solve, id.rinfog[2] / 1e9, id.infog[0]);
+  id.job = -2;
+  dmumps_c(&id);
+}
+#endif
+
 void report(const char* name, const Eigen::SparseMatrix<double>& A) {
   SparseCholesky llt;
   llt.analyze(A);
@@ -135,12 +198,16 @@ int main(int argc, char** argv) {
       nodal.diagonal().array() += 1e-6 * nodal.diagonal().mean();
       Eigen::CholmodSupernodalLLT<Eigen::SparseMatrix<double>> llt;
       time_factorisation("nodal_pressure CHOLMOD LL'", llt, nodal);
+      std::printf("%-28s %8.3f s\n", "  its solve", solve_seconds(llt, nodal.rows()));
       const Eigen::SparseMatrix<double> M = saddle_point(mesh, p1, 1e3, 1e6);
       Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu;
       lu.umfpackControl()(UMFPACK_STRATEGY) = UMFPACK_STRATEGY_SYMMETRIC;
       time_factorisation("mixed_u_p UMFPACK LU", lu, M);
       Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
       time_factorisation("mixed_u_p CHOLMOD LDL'", ldlt, M);
+#ifdef HEART_HAVE_MUMPS
+      time_mumps("mixed_u_p MUMPS LDL'", M);
+#endif
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "factor_fill: %s\n", e.what());
