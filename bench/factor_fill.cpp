@@ -207,6 +207,9 @@ int main(int argc, char** argv) {
       time_factorisation("mixed_u_p CHOLMOD LDL'", ldlt, M);
 #ifdef HEART_HAVE_MUMPS
       time_mumps("mixed_u_p MUMPS LDL'", M);
+#else
+      std::printf("%-28s not built (install libmumps-seq-dev and reconfigure)\n",
+                  "mixed_u_p MUMPS LDL'");
 #endif
     }
   } catch (const std::exception& e) {

@@ -158,18 +158,11 @@ struct Coupled {
             it, inverted_note(), history);
       Points y = x;
       double Q[2] = {0, 0};
-      bool accepted = false, inverted = true;
+      bool inverted = true;
       double alpha = 1;
-      for (int attempt = 0; attempt < 2 && !accepted; ++attempt) {
-        if (attempt == 1) {
-          // The mixed pressure's tangent (heart/mech/solid.h) is the Jacobian of R only at the
-          // state it was linearised at, and its direction can miss a descent of |R| elsewhere:
-          // once more with the exact tangent at x.
-          mech.solid().reset_linearisation();
-          const Stopwatch tr;
-          evaluate(x, P, true, res);
-          rep.assembly_seconds += tr.seconds();
-        }
+      // The Newton direction from res's tangent, and backtracking along it on the merit
+      // |R|^2/tol^2 + sum r^2/tol^2: true with the accepted step in y, Q, alpha and trial.
+      auto search = [&]() {
         std::vector<mech::LowRankTerm> terms;
         Eigen::VectorXd rhs = -res.R;
         double w[2];
@@ -182,7 +175,6 @@ struct Coupled {
         const Eigen::VectorXd dx = mech.matrix().extend(dx_free);
         double dP[2];
         for (int c = 0; c < nv; ++c) dP[c] = w[c] * (-res.r[c] - res.G[c].dot(dx_free));
-        // Backtracking on the merit |R|^2/tol^2 + sum r^2/tol^2.
         for (alpha = 1; alpha > 1e-4; alpha *= 0.5) {
           for (Eigen::Index n = 0; n < x.cols(); ++n)
             y.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
@@ -194,11 +186,20 @@ struct Coupled {
           inverted = inverted && !ok;
           if (!ok && mech.solid().inverted_cell() >= 0 && inversions++ == 0)
             first_cell = mech.solid().inverted_cell();
-          if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) {
-            accepted = true;
-            break;
-          }
+          if (ok && trial.merit <= (1 - 1e-4 * alpha) * res.merit) return true;
         }
+        return false;
+      };
+      bool accepted = search();
+      if (!accepted) {
+        // The mixed pressure's tangent (heart/mech/solid.h) is the Jacobian of R only at the
+        // state it was linearised at, and its direction can miss a descent of |R| elsewhere:
+        // once more with the exact tangent at x.
+        mech.solid().reset_linearisation();
+        const Stopwatch tr;
+        evaluate(x, P, true, res);
+        rep.assembly_seconds += tr.seconds();
+        accepted = search();
       }
       if (!accepted)
         fail_runtime("{}{}; |R| (N) / largest volume residual (mL) per iteration:{}",

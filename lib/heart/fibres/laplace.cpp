@@ -10,15 +10,6 @@
 #include "heart/mesh/tet_mesh_ops.h"
 
 namespace heart {
-namespace {
-
-TetGeometry cell_geometry(const TetMesh& m, const Tetrahedron& t) {
-  Eigen::Matrix<double, 3, 4> X;
-  for (int a = 0; a < 4; ++a) X.col(a) = m.points.col(t[a]);
-  return tet_geometry(X);
-}
-
-}  // namespace
 
 std::vector<double> solve_laplace(const TetMesh& m, const std::vector<std::pair<int, double>>& bc) {
   const int n = static_cast<int>(m.points.cols());
@@ -28,7 +19,7 @@ std::vector<double> solve_laplace(const TetMesh& m, const std::vector<std::pair<
   std::vector<Eigen::Triplet<double>> trip;
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
   for (const auto& t : m.tets) {
-    const TetGeometry g = cell_geometry(m, t);
+    const TetGeometry g = tet_geometry(cell_positions(m.points, t));
     const Eigen::Matrix4d Ke = std::abs(g.volume) * g.grad * g.grad.transpose();
     for (int a = 0; a < 4; ++a) {
       if (is_fixed[t[a]]) continue;
@@ -54,7 +45,7 @@ std::vector<Eigen::Vector3d> cell_gradients(const TetMesh& m, const std::vector<
   std::vector<Eigen::Vector3d> out;
   out.reserve(m.tets.size());
   for (const auto& t : m.tets) {
-    const Eigen::Matrix<double, 4, 3> G = cell_geometry(m, t).grad;
+    const Eigen::Matrix<double, 4, 3> G = tet_geometry(cell_positions(m.points, t)).grad;
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     for (int a = 0; a < 4; ++a) g += phi[t[a]] * G.row(a).transpose();
     out.push_back(g);

@@ -1,7 +1,5 @@
 #include "heart/mech/mechanics.h"
 
-#include <utility>
-
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Dense>
@@ -215,12 +213,7 @@ NewtonReport StaticSolver::dynamic_step(Points& x, const Inertia& inertia) {
   Points trial = x;
   // Precise directions: a time step starts next to its solution, where a loose first direction
   // saves nothing and can leave the residual at its round-off noise, just above the floor.
-  struct Restore {
-    double& value;
-    double saved;
-    ~Restore() { value = saved; }
-  } restore{options_.forcing_max, std::exchange(options_.forcing_max, 0.0)};
-  NewtonReport report = newton(trial, 1.0);
+  NewtonReport report = iterate(trial, 1.0, 0.0);
   problem_.set_inertia(nullptr);
   if (!report.converged) {
     std::string history;
@@ -390,25 +383,29 @@ double StaticSolver::load_scale() {
   return load_scale_;
 }
 
-double StaticSolver::forcing(const std::vector<double>& residuals, double target) {
-  if (options_.forcing_max <= 0) return options_.cg_tolerance;
+double StaticSolver::forcing(const std::vector<double>& residuals, double target,
+                             double forcing_max) {
+  if (forcing_max <= 0) return options_.cg_tolerance;
   // Eisenstat and Walker (1996), choice 2 with gamma 0.9 and exponent 2, and their safeguard
-  // against a sudden drop; capped by forcing_max, and not tighter than the last step needs.
+  // against a sudden drop; not tighter than the last step needs, capped by forcing_max.
   const double r = residuals.back();
-  double eta = options_.forcing_max;
+  double eta = forcing_max;
   if (residuals.size() >= 2) {
     const double ratio = r / residuals[residuals.size() - 2];
     eta = 0.9 * ratio * ratio;
     const double safeguard = 0.9 * forcing_ * forcing_;
     if (safeguard > 0.1) eta = std::max(eta, safeguard);
   }
-  eta = std::min(eta, options_.forcing_max);
   eta = std::max(eta, 0.5 * target / r);
-  forcing_ = std::max(std::min(eta, options_.forcing_max), options_.cg_tolerance);
+  forcing_ = std::max(std::min(eta, forcing_max), options_.cg_tolerance);
   return forcing_;
 }
 
 NewtonReport StaticSolver::newton(Points& x, double lambda) {
+  return iterate(x, lambda, options_.forcing_max);
+}
+
+NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max) {
   NewtonReport report;
   const double floor = options_.load_tolerance * load_scale();
   BlockMatrix& K = problem_.matrix();
@@ -446,7 +443,8 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
       report.assembly_seconds += start.seconds();
     }
     // Round-off is no target to aim at loosely: a step must land below it.
-    const double eta = forcing(report.residuals, std::max(options_.residual_tolerance * r0, floor));
+    const double eta =
+        forcing(report.residuals, std::max(options_.residual_tolerance * r0, floor), forcing_max);
     const Eigen::VectorXd dx = K.extend(linear_solve(-R, report, eta));
     const Eigen::VectorXd dx_free = K.restrict(dx);
     // s(alpha) = dx . R(x + alpha dx), the energy's slope along dx for conservative problems;

@@ -197,9 +197,12 @@ class StaticSolver {
     return solve_tangent(rhs, {}, report, tolerance);
   }
   double load_scale();
-  // The CG tolerance of the next static Newton direction, from the residual history and the
-  // residual the step must reach.
-  double forcing(const std::vector<double>& residuals, double target);
+  // Newton at a fixed load factor, CG's tolerance on old factors at most forcing_max (0: always
+  // cg_tolerance).
+  NewtonReport iterate(Points& x, double lambda, double forcing_max);
+  // The CG tolerance of the next Newton direction, from the residual history and the residual
+  // the step must reach.
+  double forcing(const std::vector<double>& residuals, double target, double forcing_max);
 
   Mechanics& problem_;
   NewtonOptions options_;

@@ -109,12 +109,12 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
   auto& Ke = cell_tangent_;
   if (force) fe.resize(std::min(nc, kChunk));
   if (K) Ke.resize(std::min(nc, kChunk));
+  // The tangent's pressure: the mixed iterate's, once a linearisation is held. v_e and its
+  // gradient per cell, kept for the next tangent's.
   const bool mixed = K && pressure_ == PressureIterate::mixed;
-  const bool linear = mixed && linearised_at_.cols() == x.cols();
-  if (mixed) {
-    next_volume_.resize(nc);
-    next_gradient_.resize(nc);
-  }
+  const bool linearised = mixed && linearisation_.holds(x);
+  std::vector<double> cell_volume(mixed ? nc : 0);
+  std::vector<VolumeLinearisation<10>::Gradient> cell_gradient(mixed ? nc : 0);
   std::atomic<bool> invalid{false};
   for (std::size_t first = 0; first < nc; first += kChunk) {
     const std::size_t last = std::min(nc, first + kChunk);
@@ -163,18 +163,11 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
           dv += w * J[q] * A[q];
         }
         const double p = vol.dU(Jbar);
-        double p_tangent = p;  // the mixed iterate's pressure
+        const double p_tangent =
+            linearised ? vol.dU(linearisation_.volume(c, mesh_.cells[c], x) / V0) : p;
         if (mixed) {
-          next_volume_[c] = v;
-          next_gradient_[c] = dv;
-        }
-        if (linear) {
-          double v_lin = linear_volume_[c];
-          for (int a = 0; a < 10; ++a) {
-            const int node = mesh_.cells[c][a];
-            v_lin += linear_gradient_[c].col(a).dot(x.col(node) - linearised_at_.col(node));
-          }
-          p_tangent = vol.dU(v_lin / V0);
+          cell_volume[c] = v;
+          cell_gradient[c] = dv;
         }
         Vec30 f = Vec30::Zero();
         Mat30 T = Mat30::Zero();
@@ -235,11 +228,7 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
     }
     return kInf;
   }
-  if (mixed) {
-    linearised_at_ = x;
-    std::swap(linear_volume_, next_volume_);
-    std::swap(linear_gradient_, next_gradient_);
-  }
+  if (mixed) linearisation_.keep(x, std::move(cell_volume), std::move(cell_gradient));
   double total = 0;
   for (double e : energy) total += e;
   return total;

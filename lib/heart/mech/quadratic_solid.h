@@ -40,7 +40,7 @@ class QuadraticSolid final : public SolidBody {
   double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
                   double active_scale = 1) const override;
   bool conservative() const override { return true; }
-  void reset_linearisation() const override { linearised_at_.resize(3, 0); }
+  void reset_linearisation() const override { linearisation_.reset(); }
   int inverted_cell() const override { return inverted_cell_; }
   Eigen::Vector3d cell_centre(int cell) const override;
 
@@ -60,11 +60,7 @@ class QuadraticSolid final : public SolidBody {
   mutable std::uint64_t cached_for_ = 0;
   mutable int inverted_cell_ = -1;
   PressureIterate pressure_;
-  // The last tangent's state (x_k, v_e and dv_e/dx there), and the one being evaluated.
-  using VolumeGradient = Eigen::Matrix<double, 3, 10>;
-  mutable Points linearised_at_;
-  mutable std::vector<double> linear_volume_, next_volume_;
-  mutable std::vector<VolumeGradient> linear_gradient_, next_gradient_;
+  mutable VolumeLinearisation<10> linearisation_;  // the last tangent's, for the mixed iterate
   // Per-cell forces and tangents of one chunk of cells, between evaluation and scatter.
   using Vec30 = Eigen::Matrix<double, 30, 1>;
   using Mat30 = Eigen::Matrix<double, 30, 30>;

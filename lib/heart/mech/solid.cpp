@@ -16,12 +16,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Eigen::Matrix<double, 3, 4> cell_positions(const Points& x, const Tetrahedron& t) {
-  Eigen::Matrix<double, 3, 4> X;
-  for (int a = 0; a < 4; ++a) X.col(a) = x.col(t[a]);
-  return X;
-}
-
 }  // namespace
 
 TetGeometry reference_geometry(const Eigen::Matrix<double, 3, 4>& X, std::size_t cell) {
@@ -199,26 +193,15 @@ void Solid::cache_blocks(const BlockMatrix& K) const {
   cached_for_ = K.pattern_id();
 }
 
-void Solid::iterate_pressures(const Points& x, std::vector<double>& cell,
-                              std::vector<double>& node) const {
+void Solid::linearised_pressures(const Points& x, std::vector<double>& cell,
+                                 std::vector<double>& node) const {
   const std::size_t nc = mesh_.tets.size();
   const bool nodal = options_.volume == VolumeTreatment::nodal;
   const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
   const Volumetric vol{options_.bulk_modulus};
-  const bool linear =
-      options_.pressure == PressureIterate::mixed && linearised_at_.cols() == x.cols();
   std::vector<double> v(nc);
   parallel_for(nc, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t c = begin; c < end; ++c) {
-      const auto& t = mesh_.tets[c];
-      if (!linear) {
-        v[c] = deformation_gradient(x, c).determinant() * volume_[c];
-        continue;
-      }
-      v[c] = linear_volume_[c];
-      for (int a = 0; a < 4; ++a)
-        v[c] += linear_gradient_[c].col(a).dot(x.col(t[a]) - linearised_at_.col(t[a]));
-    }
+    for (std::size_t c = begin; c < end; ++c) v[c] = linearisation_.volume(c, mesh_.tets[c], x);
   });
   cell.resize(nc);
   for (std::size_t c = 0; c < nc; ++c) cell[c] = ew * vol.dU(v[c] / volume_[c]);
@@ -266,12 +249,17 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       dU[n] = nw * vol.dU(Jn);
     }
   }
-  std::vector<double> geometric_cell, geometric_node;  // the pressures of the tangent
-  if (K) iterate_pressures(x, geometric_cell, geometric_node);
+  // The tangent's pressures: the mixed iterate's, once a linearisation is held; else the
+  // current ones (as the forces').
+  const bool mixed = K && options_.pressure == PressureIterate::mixed;
+  const bool linearised = mixed && linearisation_.holds(x);
+  std::vector<double> linear_cell, linear_node;
+  if (linearised) linearised_pressures(x, linear_cell, linear_node);
   // Per cell, into per-cell buffers (so that the sums do not depend on the number of threads).
-  // dv_a = dv_e/dx_a = v_e F^-T g_a, and v_e (kept for the next tangent's linearisation).
-  std::vector<Eigen::Matrix<double, 3, 4>> dv(K ? nc : 0);
-  std::vector<double> cell_volume(K ? nc : 0);
+  // dv_a = dv_e/dx_a = v_e F^-T g_a (for the nodal patch terms), and v_e (both kept for the
+  // next tangent's linearisation).
+  std::vector<Eigen::Matrix<double, 3, 4>> dv(K && (nodal || mixed) ? nc : 0);
+  std::vector<double> cell_volume(mixed ? nc : 0);
   cell_energy_.resize(nc);
   if (force) cell_force_.resize(nc);
   if (K) cell_tangent_.resize(nc);
@@ -286,10 +274,8 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       }
       const double v = J * volume_[c];
       const Eigen::Matrix<double, 3, 4> dvc = v * F.inverse().transpose() * grad_[c].transpose();
-      if (K) {
-        dv[c] = dvc;
-        cell_volume[c] = v;
-      }
+      if (!dv.empty()) dv[c] = dvc;
+      if (mixed) cell_volume[c] = v;
       // Isochoric passive part and active stress.
       const Eigen::Matrix3d C = F.transpose() * F;
       static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
@@ -345,9 +331,10 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
         const Eigen::Matrix3d Sm = from_voigt(S);
         const double d2 = ew * vol.d2U(J) / V0;
         const double p =
-            geometric_cell[c] + (nodal ? 0.25 * (geometric_node[t[0]] + geometric_node[t[1]] +
-                                                 geometric_node[t[2]] + geometric_node[t[3]])
-                                       : 0.0);
+            !linearised ? w
+                        : linear_cell[c] + (nodal ? 0.25 * (linear_node[t[0]] + linear_node[t[1]] +
+                                                            linear_node[t[2]] + linear_node[t[3]])
+                                                  : 0.0);
         for (int a = 0; a < 4; ++a)
           for (int b = 0; b < 4; ++b) {
             // Geometric stiffness of S, the element's own U'' / V0 d_a d_b', and the
@@ -397,11 +384,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       }
     });
   }
-  if (K && options_.pressure == PressureIterate::mixed) {
-    linearised_at_ = x;
-    linear_volume_ = std::move(cell_volume);
-    linear_gradient_ = std::move(dv);
-  }
+  if (mixed) linearisation_.keep(x, std::move(cell_volume), std::move(dv));
   return energy;
 }
 

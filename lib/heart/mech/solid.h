@@ -80,7 +80,7 @@ class Solid final : public SolidBody {
   // under 1.4 kPa of cavity pressure in a predicted state); see the README.
   double evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
                   double active_scale = 1) const override;
-  void reset_linearisation() const override { linearised_at_.resize(3, 0); }
+  void reset_linearisation() const override { linearisation_.reset(); }
   int inverted_cell() const override { return inverted_cell_; }
   Eigen::Vector3d cell_centre(int cell) const override;
 
@@ -119,14 +119,11 @@ class Solid final : public SolidBody {
   mutable std::vector<int> element_blocks_, patch_blocks_;  // cached for the last matrix seen
   mutable std::uint64_t cached_for_ = 0;                    // BlockMatrix::pattern_id of the cache
   mutable int inverted_cell_ = -1;
-  // The state of the last tangent, for PressureIterate::mixed: x_k, the cell volumes v_e and
-  // their gradients dv_e/dx_a there.
-  mutable Points linearised_at_;
-  mutable std::vector<double> linear_volume_;
-  mutable std::vector<Eigen::Matrix<double, 3, 4>> linear_gradient_;
-  // Per cell and per node (nodal treatment), the pressures of the geometric stiffness at x.
-  void iterate_pressures(const Points& x, std::vector<double>& cell,
-                         std::vector<double>& node) const;
+  mutable VolumeLinearisation<4> linearisation_;  // the last tangent's, for the mixed iterate
+  // The mixed iterate's pressures at x from the linearisation, per cell (element share) and
+  // per node (nodal treatment).
+  void linearised_pressures(const Points& x, std::vector<double>& cell,
+                            std::vector<double>& node) const;
   // Per-cell results of the parallel loop of evaluate, kept to avoid reallocating them.
   mutable std::vector<double> cell_energy_;
   mutable std::vector<Eigen::Matrix<double, 12, 1>> cell_force_;

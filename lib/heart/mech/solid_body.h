@@ -5,6 +5,9 @@
 // (heart/mech/quadratic_solid.h).
 #include <Eigen/Core>
 
+#include <utility>
+#include <vector>
+
 #include "heart/mech/block_matrix.h"
 #include "heart/mesh/mesh.h"
 #include "heart/mesh/tet_mesh_ops.h"
@@ -18,6 +21,35 @@ TetGeometry reference_geometry(const Eigen::Matrix<double, 3, 4>& X, std::size_t
 // The pressure in a solid's volumetric geometric stiffness: that of Newton's method on the
 // mixed form (x, p), the pressure condensed (Solid::evaluate says why), or U'(J(x)).
 enum class PressureIterate { mixed, displacement };
+
+// The state a mixed pressure iterate is linearised at: the positions x_k of the last tangent
+// and, per cell, its volume v_e and gradient dv_e/dx (3 x N, a column per node) there.
+template <int N>
+class VolumeLinearisation {
+ public:
+  using Gradient = Eigen::Matrix<double, 3, N>;
+  // A state is held for a solid of x's node count.
+  bool holds(const Points& x) const { return at_.cols() == x.cols(); }
+  // The cell's linearised volume v_e(x_k) + dv_e/dx(x_k) (x - x_k); nodes: its N node indices.
+  template <class Nodes>
+  double volume(std::size_t cell, const Nodes& nodes, const Points& x) const {
+    double v = volume_[cell];
+    for (int a = 0; a < N; ++a)
+      v += gradient_[cell].col(a).dot(x.col(nodes[a]) - at_.col(nodes[a]));
+    return v;
+  }
+  void keep(const Points& x, std::vector<double> volume, std::vector<Gradient> gradient) {
+    at_ = x;
+    volume_ = std::move(volume);
+    gradient_ = std::move(gradient);
+  }
+  void reset() { at_.resize(3, 0); }
+
+ private:
+  Points at_;
+  std::vector<double> volume_;
+  std::vector<Gradient> gradient_;
+};
 
 class SolidBody {
  public:

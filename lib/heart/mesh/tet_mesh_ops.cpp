@@ -15,6 +15,12 @@ double signed_volume(const Points& x, const Tetrahedron& t) {
   return a.dot(b.cross(c)) / 6.0;
 }
 
+Eigen::Matrix<double, 3, 4> cell_positions(const Points& x, const Tetrahedron& t) {
+  Eigen::Matrix<double, 3, 4> X;
+  for (int a = 0; a < 4; ++a) X.col(a) = x.col(t[a]);
+  return X;
+}
+
 TetGeometry tet_geometry(const Eigen::Matrix<double, 3, 4>& X) {
   Eigen::Matrix3d D;
   for (int k = 0; k < 3; ++k) D.col(k) = X.col(k + 1) - X.col(0);

@@ -10,6 +10,9 @@ namespace heart {
 
 double signed_volume(const Points& x, const Tetrahedron& t);
 
+// The positions x of a tetrahedron's four vertices, as columns.
+Eigen::Matrix<double, 3, 4> cell_positions(const Points& x, const Tetrahedron& t);
+
 // A straight-sided tetrahedron with vertices X (columns): the gradients of its barycentric
 // coordinates (rows; the same whatever the orientation) and its signed volume.
 struct TetGeometry {
