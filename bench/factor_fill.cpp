@@ -21,12 +21,14 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "heart/core/parallel.h"
 #include "heart/core/stopwatch.h"
 #include "heart/io/vtk_files.h"
 #include "heart/linalg/sparse_cholesky.h"
+#include "heart/linalg/supernodal_ldl.h"
 #include "heart/mech/solid.h"
 
 #ifdef HEART_HAVE_MUMPS
@@ -121,6 +123,16 @@ double solve_seconds(const Solver& solver, Eigen::Index n) {
   return clock.seconds() / 10;
 }
 
+// heartcal's supernodal LDL' (heart/linalg/supernodal_ldl.h) behind the Eigen solver calls.
+struct SupernodalLDLSolver {
+  SupernodalLDL ldl;
+  void analyzePattern(const Eigen::SparseMatrix<double>& M) { ldl.analyze(M); }
+  void factorize(const Eigen::SparseMatrix<double>& M) {
+    if (ldl.factorize(M).breakdown) throw std::runtime_error("LDL' broke down");
+  }
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return ldl.solve(b); }
+};
+
 #ifdef HEART_HAVE_MUMPS
 // MUMPS's LDL' of a symmetric matrix (lower triangle given): one analysis, one numeric
 // factorisation, one solve, timed apart.
@@ -205,6 +217,11 @@ int main(int argc, char** argv) {
       time_factorisation("mixed_u_p UMFPACK LU", lu, M);
       Eigen::CholmodSimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
       time_factorisation("mixed_u_p CHOLMOD LDL'", ldlt, M);
+      Eigen::SparseMatrix<double> Mc = M;
+      Mc.makeCompressed();
+      SupernodalLDLSolver own;
+      time_factorisation("mixed_u_p heartcal LDL'", own, Mc);
+      std::printf("%-28s %8.3f s\n", "  its solve", solve_seconds(own, Mc.rows()));
 #ifdef HEART_HAVE_MUMPS
       time_mumps("mixed_u_p MUMPS LDL'", M);
 #else

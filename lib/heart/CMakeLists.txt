@@ -20,7 +20,9 @@ add_library(heart STATIC
   io/image_files.cpp
   io/parameters.cpp
   io/vtk_files.cpp
+  linalg/blas.cpp
   linalg/sparse_cholesky.cpp
+  linalg/supernodal_ldl.cpp
   mech/bcs.cpp
   mech/block_matrix.cpp
   mech/material.cpp

@@ -48,11 +48,13 @@ TEST(StaticProblem, ParsesUnitsAndStages) {
   EXPECT_EQ(q.newton.reuse_iterations, 30);
   EXPECT_EQ(p.pressure, PressureIterate::mixed);
   EXPECT_DOUBLE_EQ(p.newton.forcing_max, NewtonOptions{}.forcing_max);
-  std::string yaml = std::string(kP2) + "newton: {forcing: 0}\n";
+  EXPECT_TRUE(p.newton.saddle_point);
+  std::string yaml = std::string(kP2) + "newton: {forcing: 0, factorisation: condensed}\n";
   yaml.replace(yaml.find("K: 10 MPa"), 9, "K: 10 MPa, pressure: displacement");
   const StaticProblem d = parse_static_problem(yaml, "p2.yaml");
   EXPECT_EQ(d.pressure, PressureIterate::displacement);
   EXPECT_EQ(d.newton.forcing_max, 0);
+  EXPECT_FALSE(d.newton.saddle_point);
 }
 
 TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
@@ -68,6 +70,7 @@ TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
   expect_refused(std::string(kP2) + "fibres: points\n", "takes 'element: quadratic'");
   expect_refused(std::string(kP2) + "fibres: nodes\n", "expected one of");
   expect_refused(std::string(kP2) + "newton: {forcing: 1}\n", "newton.forcing");
+  expect_refused(std::string(kP2) + "newton: {factorisation: lu}\n", "expected one of");
 }
 
 TEST(StaticProblem, LandProblem2CoarseRegression) {
@@ -83,19 +86,22 @@ TEST(StaticProblem, LandProblem2CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
 }
 
-TEST(StaticProblem, MixedPressureAndForcingKeepTheSolution) {
+TEST(StaticProblem, MixedPressureForcingAndFactorisationKeepTheSolution) {
   // The mixed pressure in the tangent and the loose CG tolerances far from the solution change
-  // the Newton path, not where it ends (resolution 1, the benchmark input).
+  // the Newton path, not where it ends (resolution 1, the benchmark input); nor does the
+  // factorisation (saddle-point LDL' or condensed Cholesky).
   const auto land = phantom::land_ellipsoid(1);
   StaticProblem p = read_static_problem(HEART_SOURCE_DIR "/samples/verification/land2015_p2.yaml");
   std::vector<double> endo;
   for (PressureIterate pressure : {PressureIterate::mixed, PressureIterate::displacement})
-    for (double forcing : {0.1, 0.0}) {
-      p.pressure = pressure;
-      p.newton.forcing_max = forcing;
-      const StaticResult r = run_static_problem(p, land.mesh, land.surfaces, "land");
-      endo.push_back(r.path.numbers("endo_apex_z_mm").back());
-    }
+    for (double forcing : {0.1, 0.0})
+      for (bool saddle_point : {true, false}) {
+        p.pressure = pressure;
+        p.newton.forcing_max = forcing;
+        p.newton.saddle_point = saddle_point;
+        const StaticResult r = run_static_problem(p, land.mesh, land.surfaces, "land");
+        endo.push_back(r.path.numbers("endo_apex_z_mm").back());
+      }
   for (double z : endo) EXPECT_NEAR(z, endo.back(), 1e-7);
 }
 

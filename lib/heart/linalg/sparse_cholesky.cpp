@@ -1,32 +1,8 @@
 #include "heart/linalg/sparse_cholesky.h"
 
-#include <dlfcn.h>
-
 #include "heart/core/error.h"
-#include "heart/core/parallel.h"
-
-extern "C" void dgemm_(const char*, const char*, const int*, const int*, const int*, const double*,
-                       const double*, const int*, const double*, const int*, const double*, double*,
-                       const int*);
 
 namespace heart {
-
-void set_blas_threads(int n) {
-  using SetThreads = void (*)(int);
-  static const auto set =
-      reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
-  if (set) set(n);
-}
-
-namespace {
-// BLAS on thread_count() threads for the life of the object, then back to one.
-struct ParallelBlas {
-  ParallelBlas() { set_blas_threads(thread_count()); }
-  ~ParallelBlas() { set_blas_threads(1); }
-  ParallelBlas(const ParallelBlas&) = delete;
-  ParallelBlas& operator=(const ParallelBlas&) = delete;
-};
-}  // namespace
 
 SparseCholesky::SparseCholesky() {
   llt_.cholmod().print = 0;
@@ -77,16 +53,6 @@ Eigen::VectorXd SparseCholesky::solve(const Eigen::VectorXd& b) const {
   Eigen::VectorXd x = llt_.solve(b);
   if (llt_.info() != Eigen::Success) fail_runtime("CHOLMOD solve failed");
   return x;
-}
-
-std::string blas_library() {
-  Dl_info info{};
-  if (dladdr(reinterpret_cast<void*>(&dgemm_), &info) && info.dli_fname) {
-    char resolved[4096];
-    if (realpath(info.dli_fname, resolved)) return resolved;
-    return info.dli_fname;
-  }
-  return "unknown";
 }
 
 }  // namespace heart

@@ -6,7 +6,7 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 
-#include <string>
+#include "heart/linalg/blas.h"
 
 namespace heart {
 
@@ -47,16 +47,5 @@ class SparseLU {
   Eigen::UmfPackLU<Eigen::SparseMatrix<double>> lu_;
   bool analyzed_ = false;
 };
-
-// OpenBLAS's worker threads spin (sched_yield) for a while after every call they serve, taking
-// the cores from the assembly's threads and from other jobs. BLAS therefore runs on one
-// thread, and on thread_count() threads only inside a factorisation (Cholesky or LU), whose
-// dense supernodal or frontal updates gain from them (triangular solves gain little). A no-op
-// when the BLAS in the process is not OpenBLAS.
-void set_blas_threads(int n);
-
-// The shared library that provides BLAS's dgemm in this process (for checking that CHOLMOD
-// runs on OpenBLAS rather than the reference BLAS).
-std::string blas_library();
 
 }  // namespace heart

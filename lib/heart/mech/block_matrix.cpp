@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <iterator>
 
@@ -120,12 +121,12 @@ void BlockMatrix::add(int k, const Eigen::Matrix3d& B) {
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j)
       if (p[3 * i + j] >= 0) v[p[3 * i + j]] += B(i, j);
-  full_current_ = false;
+  full_current_ = saddle_current_ = false;
 }
 
 PatchTerms& BlockMatrix::new_patch_terms() {
   if (!has_patches_) fail_runtime("BlockMatrix: patch terms on a pattern without patches");
-  full_current_ = false;
+  full_current_ = saddle_current_ = false;
   return patches_.emplace_back();
 }
 
@@ -152,6 +153,118 @@ const Eigen::SparseMatrix<double>& BlockMatrix::matrix() const {
   }
   full_current_ = true;
   return full_;
+}
+
+void BlockMatrix::build_saddle_point() const {
+  saddle_structure_.clear();
+  for (const PatchTerms& terms : patches_)
+    saddle_structure_.emplace_back(terms.count, terms.ptr, terms.node);
+  const int n = free_dofs();
+  // (free dof, term, entry * 3 + component), in term order.
+  struct Coupling {
+    int dof, term, slot;
+  };
+  std::vector<Coupling> couplings;
+  int terms_total = 0;
+  for (const PatchTerms& terms : patches_) {
+    for (int t = 0; t < terms.count; ++t, ++terms_total)
+      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
+        for (int i = 0; i < 3; ++i) {
+          const int f = free_[3 * terms.node[e] + i];
+          if (f >= 0) couplings.push_back({f, terms_total, 3 * e + i});
+        }
+  }
+  const int size = n + terms_total;
+  std::vector<Index> outer(size + 1, 0);
+  for (int j = 0; j < n; ++j) outer[j + 1] = A_.outerIndexPtr()[j + 1] - A_.outerIndexPtr()[j];
+  for (const Coupling& c : couplings) ++outer[c.dof + 1], ++outer[n + c.term + 1];
+  for (int t = 0; t < terms_total; ++t) ++outer[n + t + 1];  // the diagonal
+  for (int j = 0; j < size; ++j) outer[j + 1] += outer[j];
+  std::vector<Index> inner(outer[size]);
+  std::vector<Index> fill(outer.begin(), outer.end() - 1);
+  // Columns of free dofs: A_'s rows (all < n), then the terms in increasing order.
+  for (int j = 0; j < n; ++j)
+    for (Index k = A_.outerIndexPtr()[j]; k < A_.outerIndexPtr()[j + 1]; ++k)
+      inner[fill[j]++] = A_.innerIndexPtr()[k];
+  for (auto& place : saddle_coupling_) place.assign(couplings.size(), -1);
+  for (std::size_t c = 0; c < couplings.size(); ++c) {
+    saddle_coupling_[0][c] = static_cast<int>(fill[couplings[c].dof]);
+    inner[fill[couplings[c].dof]++] = n + couplings[c].term;
+  }
+  // Columns of terms: their dofs in increasing order, then the diagonal.
+  std::vector<std::size_t> order(couplings.size());
+  for (std::size_t c = 0; c < order.size(); ++c) order[c] = c;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return couplings[a].term != couplings[b].term ? couplings[a].term < couplings[b].term
+                                                  : couplings[a].dof < couplings[b].dof;
+  });
+  saddle_diagonal_.assign(terms_total, -1);
+  std::size_t c = 0;
+  for (int t = 0; t < terms_total; ++t) {
+    for (; c < order.size() && couplings[order[c]].term == t; ++c) {
+      if (c > 0 && couplings[order[c - 1]].term == t &&
+          couplings[order[c - 1]].dof == couplings[order[c]].dof)
+        fail_runtime("BlockMatrix: a patch term with a node twice");
+      saddle_coupling_[1][order[c]] = static_cast<int>(fill[n + t]);
+      inner[fill[n + t]++] = couplings[order[c]].dof;
+    }
+    saddle_diagonal_[t] = static_cast<int>(fill[n + t]);
+    inner[fill[n + t]++] = n + t;
+  }
+  saddle_.resize(size, size);
+  saddle_.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), saddle_.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), saddle_.innerIndexPtr());
+}
+
+const Eigen::SparseMatrix<double>& BlockMatrix::saddle_point() const {
+  if (saddle_current_) return saddle_;
+  std::vector<std::tuple<int, const int*, const int*>> structure;
+  for (const PatchTerms& terms : patches_)
+    structure.emplace_back(terms.count, terms.ptr, terms.node);
+  if (structure != saddle_structure_ || saddle_.rows() == 0) build_saddle_point();
+  const int n = free_dofs();
+  double* v = saddle_.valuePtr();
+  for (int j = 0; j < n; ++j) {
+    const Index first = A_.outerIndexPtr()[j], count = A_.outerIndexPtr()[j + 1] - first;
+    std::copy_n(A_.valuePtr() + first, count, v + saddle_.outerIndexPtr()[j]);
+  }
+  std::size_t c = 0;
+  int t_total = 0;
+  for (const PatchTerms& terms : patches_)
+    for (int t = 0; t < terms.count; ++t, ++t_total) {
+      const double root = std::sqrt(std::abs(terms.s[t]));
+      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
+        for (int i = 0; i < 3; ++i)
+          if (free_[3 * terms.node[e] + i] >= 0) {
+            const double value = root * terms.g[e][i];
+            v[saddle_coupling_[0][c]] = value;
+            v[saddle_coupling_[1][c]] = value;
+            ++c;
+          }
+      v[saddle_diagonal_[t_total]] = terms.s[t] < 0 ? 1.0 : -1.0;
+    }
+  saddle_current_ = true;
+  return saddle_;
+}
+
+int BlockMatrix::saddle_point_negative_terms() const {
+  int count = 0;
+  for (const PatchTerms& terms : patches_)
+    for (int t = 0; t < terms.count; ++t) count += terms.s[t] >= 0;
+  return count;
+}
+
+Eigen::VectorXd BlockMatrix::diagonal() const {
+  Eigen::VectorXd d = A_.diagonal();
+  for (const PatchTerms& terms : patches_)
+    for (int t = 0; t < terms.count; ++t)
+      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
+        for (int i = 0; i < 3; ++i) {
+          const int f = free_[3 * terms.node[e] + i];
+          if (f >= 0) d[f] += terms.s[t] * terms.g[e][i] * terms.g[e][i];
+        }
+  return d;
 }
 
 Eigen::VectorXd BlockMatrix::multiply(const Eigen::VectorXd& x) const {

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <tuple>
 #include <vector>
 
 namespace heart::mech {
@@ -53,7 +54,7 @@ class BlockMatrix {
   void set_zero() {
     std::fill(A_.valuePtr(), A_.valuePtr() + A_.nonZeros(), 0.0);
     patches_.clear();
-    full_current_ = false;
+    full_current_ = saddle_current_ = false;
   }
   // A set of patch terms to fill, added to the matrix. Its pointers must stay valid until the
   // next set_zero.
@@ -63,6 +64,16 @@ class BlockMatrix {
   int free_index(int dof) const { return free_[dof]; }  // -1 for a fixed one
   // The whole matrix on the free dofs, patch terms included (formed on demand).
   const Eigen::SparseMatrix<double>& matrix() const;
+  // The matrix in saddle-point form, [A C'; C -S]: the free dofs, then one unknown per patch
+  // term, with C's row t = sqrt|s_t| g_t' and S_tt = sign(s_t) (-1 for s_t = 0). Eliminating
+  // the term unknowns gives matrix(): A + sum_t s_t g_t g_t'. The term unknowns couple to their
+  // patch only (1-ring), so a factor of this form fills far less than matrix()'s.
+  const Eigen::SparseMatrix<double>& saddle_point() const;
+  bool has_patch_terms() const { return !patches_.empty(); }
+  // Of the saddle point's unknowns, those with S_tt = -1: a factor of a saddle point whose
+  // condensed matrix is positive definite has exactly this many negative pivots.
+  int saddle_point_negative_terms() const;
+  Eigen::VectorXd diagonal() const;  // of matrix(), without forming it
   // The matrix times x (free dofs), without adding the patch terms to the blocks.
   Eigen::VectorXd multiply(const Eigen::VectorXd& x) const;
   Eigen::VectorXd restrict(const Eigen::VectorXd& full) const;  // free entries of a 3N vector
@@ -82,6 +93,14 @@ class BlockMatrix {
   mutable Eigen::SparseMatrix<double> full_;
   mutable bool full_current_ = false;
   std::vector<int> to_full_;  // per value of A_, its index in full_
+  // The saddle-point form, built for the patch terms' structure (count, ptr and node arrays)
+  // it was last asked for: per term entry and component with a free dof, the two places of
+  // its coupling value (-1 for a fixed dof); per term, the place of its diagonal.
+  mutable Eigen::SparseMatrix<double> saddle_;
+  mutable bool saddle_current_ = false;
+  mutable std::vector<std::tuple<int, const int*, const int*>> saddle_structure_;
+  mutable std::vector<int> saddle_coupling_[2], saddle_diagonal_;
+  void build_saddle_point() const;
   bool has_patches_ = false;
   std::uint64_t id_;
 };

@@ -16,6 +16,8 @@ namespace heart::mech {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// CG iterations that refine a fresh saddle-point factor's solution (usually one or two).
+constexpr int kRefinementIterations = 4;
 
 Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& u) {
   Eigen::Matrix3d m;
@@ -283,65 +285,102 @@ std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
           {"linear_solve_s", solve_seconds}};
 }
 
+bool StaticSolver::factorise(const BlockMatrix& K, double shift) {
+  if (options_.saddle_point && K.has_patch_terms()) {
+    const auto& M = K.saddle_point();
+    const auto r = ldl_.factorize(M, shift, K.free_dofs());
+    if (!r.breakdown) {
+      factor_ = Factor::saddle_point;
+      return r.negative_pivots == K.saddle_point_negative_terms();
+    }
+    spdlog::debug("the saddle-point LDL' met a vanishing pivot: Cholesky of the condensed tangent");
+  }
+  factor_ = Factor::condensed;
+  return cholesky_.try_factorize(K.matrix(), shift);
+}
+
+Eigen::VectorXd StaticSolver::factor_solve(const Eigen::VectorXd& b) const {
+  if (factor_ != Factor::saddle_point) return cholesky_.solve(b);
+  const BlockMatrix& K = problem_.matrix();
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(K.saddle_point().rows());
+  e.head(b.size()) = b;
+  return ldl_.solve(e).head(b.size());
+}
+
 Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
                                             const std::vector<LowRankTerm>& low_rank,
                                             NewtonReport& report, double tolerance) {
   const Stopwatch start;
   if (tolerance <= 0) tolerance = options_.cg_tolerance;
   const BlockMatrix& K = problem_.matrix();
-  Eigen::VectorXd dx;
-  // The tangent changes little from one Newton iteration (and load step) to the next: CG
-  // preconditioned by the last unshifted Cholesky factor usually solves the new system in a
-  // few triangular solves, far cheaper than a factorisation on fine meshes. Negative curvature
-  // or slow convergence sends it back to a fresh factorisation. Low-rank terms enter the
-  // operator exactly and the preconditioner by Woodbury on the old factor.
-  if (problem_.symmetric() && reusable_factor_ && options_.reuse_iterations > 0) {
-    const LowRankSolve pre([&](const Eigen::VectorXd& b) { return cholesky_.solve(b); }, low_rank);
+  // CG on (K + shift I + low rank) dx = rhs, preconditioned by the last factor (the low-rank
+  // terms by Woodbury on it), from dx = 0; false if it does not reach the tolerance in
+  // `iterations` or meets negative curvature.
+  auto cg = [&](double tol, int iterations, double shift, Eigen::VectorXd& x) {
+    const LowRankSolve pre([&](const Eigen::VectorXd& b) { return factor_solve(b); }, low_rank);
     auto precondition = [&](const Eigen::VectorXd& r) {
-      Eigen::VectorXd z = cholesky_.solve(r);
+      Eigen::VectorXd z = factor_solve(r);
       pre.correct(z);
       return z;
     };
     const double bnorm = rhs.norm();
-    Eigen::VectorXd x = Eigen::VectorXd::Zero(rhs.size()), r = rhs;
-    Eigen::VectorXd z = precondition(r), p = z;
+    x = Eigen::VectorXd::Zero(rhs.size());
+    if (bnorm == 0) return true;
+    Eigen::VectorXd r = rhs, z = precondition(r), p = z;
     double rz = r.dot(z);
-    bool converged = bnorm == 0;
-    for (int k = 0; k < options_.reuse_iterations && !converged; ++k) {
-      Eigen::VectorXd Ap = K.multiply(p);
+    for (int k = 0; k < iterations; ++k) {
+      Eigen::VectorXd Ap = K.multiply(p) + shift * p;
       pre.apply(p, Ap);
       const double pAp = p.dot(Ap);
-      if (!(pAp > 0)) break;
+      if (!(pAp > 0)) return false;
       const double a = rz / pAp;
       x += a * p;
       r -= a * Ap;
       ++report.cg_iterations;
-      if (r.norm() <= tolerance * bnorm) {
-        converged = true;
-        break;
-      }
+      if (r.norm() <= tol * bnorm) return true;
       z = precondition(r);
       const double rz_next = r.dot(z);
       p = z + (rz_next / rz) * p;
       rz = rz_next;
     }
-    if (converged) {
-      report.solve_seconds += start.seconds();
-      return x;
-    }
+    return false;
+  };
+  Eigen::VectorXd dx;
+  // The tangent changes little from one Newton iteration (and load step) to the next: CG
+  // preconditioned by the last unshifted factor usually solves the new system in a few
+  // triangular solves, far cheaper than a factorisation on fine meshes. Negative curvature
+  // or slow convergence sends it back to a fresh factorisation.
+  if (problem_.symmetric() && reusable_factor_ && options_.reuse_iterations > 0 &&
+      cg(tolerance, options_.reuse_iterations, 0, dx)) {
+    report.solve_seconds += start.seconds();
+    return dx;
   }
   ++report.factorisations;
   bool done = false;
   reusable_factor_ = false;
-  const auto& A = K.matrix();
-  auto solve_with = [&](const auto& solver) {
-    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return solver.solve(b); }, low_rank);
-    dx = solver.solve(rhs);
+  // A fresh factor's solution, by CG on it when the factor is the saddle point's: without
+  // pivoting its LDL' solves to about 1e-7 relative (the pressures' scale is K, the rest's C),
+  // and one or two CG iterations take that to options_.cg_tolerance. If they do not, the
+  // condensed tangent's Cholesky takes over.
+  auto solve_fresh = [&](double shift) {
+    if (factor_ == Factor::saddle_point) {
+      if (cg(options_.cg_tolerance, kRefinementIterations, shift, dx)) return true;
+      spdlog::debug("CG on the fresh saddle-point factor did not converge: Cholesky");
+      return false;
+    }
+    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return cholesky_.solve(b); }, low_rank);
+    dx = cholesky_.solve(rhs);
     lr.correct(dx);
+    return true;
   };
   if (problem_.symmetric()) {
-    if (cholesky_.try_factorize(A)) {
-      solve_with(cholesky_);
+    bool positive = factorise(K, 0);
+    if (positive && !solve_fresh(0)) {
+      factor_ = Factor::condensed;
+      ++report.factorisations;
+      positive = cholesky_.try_factorize(K.matrix()) && solve_fresh(0);
+    }
+    if (positive) {
       done = true;
       reusable_factor_ = true;
     } else {
@@ -349,11 +388,10 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       // from equilibrium): the shifted tangent K + tau I (Levenberg-Marquardt) still gives a
       // descent direction for the energy, where LU would give a saddle's Newton step. tau
       // starts from a tenth of the last one that worked.
-      const double d = A.diagonal().cwiseAbs().maxCoeff();
+      const double d = K.diagonal().cwiseAbs().maxCoeff();
       for (double tau = std::max(1e-8 * d, 0.1 * shift_); tau < d && !done; tau *= 10) {
         ++report.factorisations;
-        if (cholesky_.try_factorize(A, tau)) {
-          solve_with(cholesky_);
+        if (factorise(K, tau) && solve_fresh(tau)) {
           done = true;
           shift_ = tau;
           ++report.shifted_factorisations;
@@ -364,8 +402,11 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   if (!done) {
     // Non-symmetric (open-face follower loads), or a shift did not help: LU.
     ++report.lu_factorisations;
-    lu_.factorize(A);
-    solve_with(lu_);
+    factor_ = Factor::none;
+    lu_.factorize(K.matrix());
+    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return lu_.solve(b); }, low_rank);
+    dx = lu_.solve(rhs);
+    lr.correct(dx);
   }
   report.solve_seconds += start.seconds();
   return dx;

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "heart/linalg/sparse_cholesky.h"
+#include "heart/linalg/supernodal_ldl.h"
 #include "heart/mech/solid.h"
 #include "heart/mech/solid_body.h"
 #include "heart/mesh/cavity.h"
@@ -106,6 +107,11 @@ struct NewtonOptions {
   // forcing term, at most this, at least cg_tolerance): loose far from the solution, where a
   // precise direction is wasted, tight as Newton converges. 0: always cg_tolerance.
   double forcing_max = 0.1;
+  // A tangent with patch terms (the nodal-pressure solid) is factorised in saddle-point form,
+  // one unknown per nodal pressure, by heartcal's supernodal LDL' (heart/linalg/
+  // supernodal_ldl.h): a third of the condensed tangent's factor and a fraction of its flops.
+  // false: CHOLMOD's Cholesky of the condensed tangent. Either way the solution is the same.
+  bool saddle_point = true;
 };
 
 struct NewtonReport {
@@ -189,7 +195,11 @@ class StaticSolver {
   // The counters of solve_tangent calls made from outside, added to the totals.
   void count(const NewtonReport& report) { totals_.add(report); }
   const SolverTotals& totals() const { return totals_; }
-  double factor_nonzeros() { return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0; }
+  // Of the last symmetric factorisation.
+  double factor_nonzeros() {
+    if (factor_ == Factor::saddle_point) return ldl_.factor_nonzeros();
+    return cholesky_.analyzed() ? cholesky_.factor_nonzeros() : 0;
+  }
 
  private:
   Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report,
@@ -204,8 +214,17 @@ class StaticSolver {
   // the step must reach.
   double forcing(const std::vector<double>& residuals, double target, double forcing_max);
 
+  // Factorises the tangent plus shift I on the free dofs: false if that is not positive
+  // definite. The saddle-point form where options_.saddle_point asks for it, else (or if its
+  // LDL' breaks down) the condensed tangent by Cholesky.
+  bool factorise(const BlockMatrix& K, double shift);
+  Eigen::VectorXd factor_solve(const Eigen::VectorXd& b) const;  // by the last factor
+
+  enum class Factor { none, condensed, saddle_point };
   Mechanics& problem_;
   NewtonOptions options_;
+  Factor factor_ = Factor::none;
+  SupernodalLDL ldl_;
   SparseCholesky cholesky_;
   SparseLU lu_;
   SolverTotals totals_;

@@ -224,6 +224,9 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
     if (n.has("reuse_iterations"))
       p.newton.reuse_iterations = n.integer("reuse_iterations", 0, 1000);
     p.newton.forcing_max = n.quantity("forcing", "1", 0, 0.9, p.newton.forcing_max);
+    if (n.has("factorisation"))
+      p.newton.saddle_point =
+          n.text("factorisation", {"saddle_point", "condensed"}) == "saddle_point";
   }
   if (p.cavity_tag == 0)
     for (const auto& s : p.stages)

@@ -22,12 +22,15 @@
 //   stages:                                    # each ramps linearly from the previous values
 //     - {steps: 40, cavity_pressure: 10 kPa, face_pressure: 0, active_tension: 0}
 //   probes: {endo_apex: [0, 0, -17]}           # mm; the nearest mesh node is reported
-//   newton: {tolerance: 1e-9, max_iterations: 25, reuse_iterations: 12, forcing: 0.1}
+//   newton: {tolerance: 1e-9, max_iterations: 25, reuse_iterations: 12, forcing: 0.1,
+//            factorisation: saddle_point}
 //                                              # reuse: CG iterations on the last factor
 //                                              # before refactorising (0: always refactorise);
 //                                              # forcing: the loosest CG tolerance of the
 //                                              # Eisenstat-Walker forcing term (0: always
-//                                              # the tight one)
+//                                              # the tight one); factorisation of the nodal-
+//                                              # pressure tangent: saddle_point (LDL') or
+//                                              # condensed (Cholesky)
 #include <array>
 #include <filesystem>
 #include <string>

@@ -1,0 +1,63 @@
+#pragma once
+// Supernodal LDL' without pivoting of a sparse symmetric matrix, for the saddle-point form of
+// the nodal-pressure tangent, [A C'; C -I] (displacements, then one scaled pressure per node).
+// Condensing the pressures gives the tangent A + C'C, whose 2-ring coupling fills a Cholesky
+// factor 3.4 times more than the saddle-point matrix's factor in a fill-reducing order that
+// mixes both kinds of unknown (`bench/factor_fill.sh`). CHOLMOD's supernodal factorisation is
+// LL' only and its LDL' is simplicial (six times slower here); MUMPS would be a new
+// dependency with slower solves. So the symbolic analysis (ordering, supernodes) is CHOLMOD's,
+// and the numeric factorisation and solves are written here, left-looking over CHOLMOD's
+// supernodes with BLAS 3 updates.
+//
+// The factor is P M P' = L S L' with L lower triangular with a positive diagonal and
+// S = diag(+-1): a pivot's sign is whatever it turns out to be. No pivoting is safe for
+// quasi-definite matrices (A and I positive definite: Vanderbei 1995; Gill, Saunders and
+// Shinnerl 1996), and it is what makes the counts useful: by Sylvester's law, M has exactly as
+// many negative pivots as negative eigenvalues, and the Schur complement A + C'C is positive
+// definite exactly when M has as many negative pivots as pressure unknowns (Haynsworth). A
+// pivot that vanishes (relative to its column's diagonal) is reported as a breakdown.
+#include <Eigen/Sparse>
+
+#include <vector>
+
+namespace heart {
+
+class SupernodalLDL {
+ public:
+  // The pattern of M (both triangles stored), ordered and split into supernodes by CHOLMOD.
+  void analyze(const Eigen::SparseMatrix<double>& M);
+  bool analyzed() const { return n_ > 0; }
+
+  struct Result {
+    bool breakdown = false;  // a vanishing pivot: the factor is unusable
+    int negative_pivots = 0;
+  };
+  // Factorises M + shift I on the first shifted unknowns. The pattern must be the analysed one
+  // (a matrix of another size or count of nonzeros is analysed afresh).
+  Result factorize(const Eigen::SparseMatrix<double>& M, double shift = 0, int shifted = 0);
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+
+  double factor_nonzeros() const { return lnz_; }  // of L, as CHOLMOD counts them
+  double factor_flops() const { return flops_; }
+
+ private:
+  void factor_supernode(int s, Result& result);
+
+  int n_ = 0, nsuper_ = 0;
+  std::vector<int> perm_;        // row k of P M P' is row perm_[k] of M
+  std::vector<int> super_;       // supernode s has the columns super_[s] .. super_[s + 1]
+  std::vector<int> row_ptr_;     // its rows are rows_[row_ptr_[s] .. row_ptr_[s + 1]]
+  std::vector<long> value_ptr_;  // its values (column-major, leading dimension its row count)
+  std::vector<int> rows_;
+  std::vector<int> supernode_of_;  // per column
+  std::vector<long> destination_;  // per value of M: its place in values_, -1 for the other
+                                   // triangle
+  std::vector<long> diagonal_;     // per unknown of M: the place of its diagonal in values_
+  std::vector<double> values_;
+  std::vector<double> sign_;   // per column of L
+  std::vector<double> scale_;  // per column: |diagonal of M|, for the breakdown test
+  long value_count_ = 0;
+  double lnz_ = 0, flops_ = 0;
+};
+
+}  // namespace heart

@@ -1,0 +1,138 @@
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <random>
+
+#include "heart/linalg/supernodal_ldl.h"
+
+using namespace heart;
+
+namespace {
+// The saddle-point form of a penalised grid problem, as the nodal-pressure tangent has it:
+// [A C'; C -I] with A a 3-D grid Laplacian (n^3 nodes) plus shift on its diagonal, and one
+// "pressure" per grid cell coupled to the cell's 8 corners with random weights.
+struct SaddlePoint {
+  Eigen::SparseMatrix<double> M, condensed;
+  int displacements = 0, pressures = 0;
+};
+
+SaddlePoint saddle_point(int n, double shift, unsigned seed = 1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> weight(0.2, 1.0);
+  const int nu = n * n * n, cells = (n - 1) * (n - 1) * (n - 1);
+  auto node = [n](int i, int j, int k) { return i + n * (j + n * k); };
+  std::vector<Eigen::Triplet<double>> a, c;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int p = node(i, j, k);
+        a.emplace_back(p, p, 6 + shift);
+        if (i + 1 < n)
+          a.emplace_back(p, node(i + 1, j, k), -1), a.emplace_back(node(i + 1, j, k), p, -1);
+        if (j + 1 < n)
+          a.emplace_back(p, node(i, j + 1, k), -1), a.emplace_back(node(i, j + 1, k), p, -1);
+        if (k + 1 < n)
+          a.emplace_back(p, node(i, j, k + 1), -1), a.emplace_back(node(i, j, k + 1), p, -1);
+      }
+  int q = 0;
+  for (int k = 0; k + 1 < n; ++k)
+    for (int j = 0; j + 1 < n; ++j)
+      for (int i = 0; i + 1 < n; ++i, ++q)
+        for (int corner = 0; corner < 8; ++corner)
+          c.emplace_back(q, node(i + (corner & 1), j + (corner >> 1 & 1), k + (corner >> 2)),
+                         3 * weight(rng));
+  Eigen::SparseMatrix<double> A(nu, nu), C(cells, nu);
+  A.setFromTriplets(a.begin(), a.end());
+  C.setFromTriplets(c.begin(), c.end());
+  SaddlePoint sp;
+  sp.displacements = nu;
+  sp.pressures = cells;
+  sp.condensed = A + Eigen::SparseMatrix<double>(C.transpose() * C);
+  std::vector<Eigen::Triplet<double>> m;
+  for (int j = 0; j < nu; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(A, j); it; ++it)
+      m.emplace_back(it.row(), j, it.value());
+  for (int j = 0; j < nu; ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(C, j); it; ++it) {
+      m.emplace_back(nu + it.row(), j, it.value());
+      m.emplace_back(j, nu + it.row(), it.value());
+    }
+  for (int i = 0; i < cells; ++i) m.emplace_back(nu + i, nu + i, -1.0);
+  sp.M.resize(nu + cells, nu + cells);
+  sp.M.setFromTriplets(m.begin(), m.end());
+  sp.M.makeCompressed();
+  return sp;
+}
+
+int negative_eigenvalues(const Eigen::SparseMatrix<double>& M) {
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(M)};
+  return static_cast<int>((eig.eigenvalues().array() < 0).count());
+}
+}  // namespace
+
+// The u part of the saddle-point solve is the condensed system's solution, and the negative
+// pivots are the pressures: the condensed matrix is positive definite. 16^3 nodes: supernodes
+// wider than a panel, so the blocked path runs.
+TEST(SupernodalLDL, SolvesTheSaddlePointAndCountsItsInertia) {
+  const SaddlePoint sp = saddle_point(16, 0.1);
+  SupernodalLDL ldl;
+  ldl.analyze(sp.M);
+  const auto r = ldl.factorize(sp.M);
+  ASSERT_FALSE(r.breakdown);
+  EXPECT_EQ(r.negative_pivots, sp.pressures);
+  const int n = sp.displacements + sp.pressures;
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(n, -1, 2);
+  const Eigen::VectorXd b = sp.M * x;
+  EXPECT_LT((ldl.solve(b) - x).norm(), 1e-10 * x.norm());
+
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd f = Eigen::VectorXd::LinSpaced(sp.displacements, 1, 3);
+  rhs.head(sp.displacements) = f;
+  const Eigen::VectorXd u = ldl.solve(rhs).head(sp.displacements);
+  EXPECT_LT((sp.condensed * u - f).norm(), 1e-10 * f.norm());
+  // A positive definite matrix has no negative pivot.
+  SupernodalLDL condensed;
+  Eigen::SparseMatrix<double> K = sp.condensed;
+  K.makeCompressed();
+  EXPECT_EQ(condensed.factorize(K).negative_pivots, 0);
+}
+
+// Sylvester's law: the negative pivots count M's negative eigenvalues, also when A is
+// indefinite and the condensed matrix is not positive definite.
+TEST(SupernodalLDL, NegativePivotsCountNegativeEigenvalues) {
+  for (double shift : {-5.5, -6.5, -7.5}) {
+    const SaddlePoint sp = saddle_point(6, shift, 3);
+    SupernodalLDL ldl;
+    const auto r = ldl.factorize(sp.M);
+    ASSERT_FALSE(r.breakdown) << shift;
+    EXPECT_EQ(r.negative_pivots, negative_eigenvalues(sp.M)) << shift;
+    EXPECT_GT(r.negative_pivots, sp.pressures) << shift;
+    const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
+    EXPECT_LT((ldl.solve(sp.M * x) - x).norm(), 1e-8 * x.norm()) << shift;
+  }
+}
+
+// A shift on the leading unknowns is M + shift I there, on one analysis.
+TEST(SupernodalLDL, ShiftsTheLeadingUnknowns) {
+  const SaddlePoint sp = saddle_point(8, -7.5, 2);
+  SupernodalLDL ldl;
+  ldl.analyze(sp.M);
+  EXPECT_GT(ldl.factorize(sp.M).negative_pivots, sp.pressures);
+  const auto r = ldl.factorize(sp.M, 8.0, sp.displacements);
+  EXPECT_EQ(r.negative_pivots, sp.pressures);
+  Eigen::SparseMatrix<double> shifted = sp.M;
+  for (int j = 0; j < sp.displacements; ++j) shifted.coeffRef(j, j) += 8.0;
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
+  EXPECT_LT((ldl.solve(shifted * x) - x).norm(), 1e-10 * x.norm());
+}
+
+TEST(SupernodalLDL, ReportsAVanishingPivot) {
+  Eigen::SparseMatrix<double> M(2, 2);
+  M.insert(0, 0) = 0;
+  M.insert(0, 1) = 1;
+  M.insert(1, 0) = 1;
+  M.insert(1, 1) = 0;
+  M.makeCompressed();
+  SupernodalLDL ldl;
+  EXPECT_TRUE(ldl.factorize(M).breakdown);
+}
