@@ -97,6 +97,19 @@ TEST(SupernodalLDL, SolvesTheSaddlePointAndCountsItsInertia) {
   EXPECT_EQ(condensed.factorize(K).negative_pivots, 0);
 }
 
+// The subtrees run on threads: factorising again gives the same bits.
+TEST(SupernodalLDL, RepeatsExactly) {
+  const SaddlePoint sp = saddle_point(14, 0.1, 5);
+  SupernodalLDL ldl;
+  const Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
+  ldl.factorize(sp.M);
+  const Eigen::VectorXd x = ldl.solve(b);
+  for (int repeat = 0; repeat < 5; ++repeat) {
+    ldl.factorize(sp.M);
+    EXPECT_EQ((ldl.solve(b) - x).cwiseAbs().maxCoeff(), 0.0);
+  }
+}
+
 // Sylvester's law: the negative pivots count M's negative eigenvalues, also when A is
 // indefinite and the condensed matrix is not positive definite.
 TEST(SupernodalLDL, NegativePivotsCountNegativeEigenvalues) {

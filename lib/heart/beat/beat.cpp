@@ -348,7 +348,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
       vol_tol = std::max(vol_tol, 1e-10 * V[v]);
     }
     const double roundoff = 100 * std::numeric_limits<double>::epsilon() *
-                            mech.matrix().matrix().diagonal().cwiseAbs().maxCoeff() *
+                            mech.matrix().diagonal().cwiseAbs().maxCoeff() *
                             x.cwiseAbs().maxCoeff();
     force_tol = std::max(1e-9 * F, roundoff);
   }

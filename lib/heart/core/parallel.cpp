@@ -20,9 +20,10 @@ int thread_count() {
   return count;
 }
 
-void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
-  const std::size_t threads =
-      std::min<std::size_t>(thread_count(), std::max<std::size_t>(n / 256, 1));
+void parallel_for(std::size_t n, const std::function<void(std::size_t, std::size_t)>& body,
+                  std::size_t grain) {
+  const std::size_t threads = std::min<std::size_t>(
+      thread_count(), std::max<std::size_t>(n / std::max<std::size_t>(grain, 1), 1));
   if (threads <= 1) {
     body(0, n);
     return;

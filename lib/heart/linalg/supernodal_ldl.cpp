@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 
 #include "heart/core/error.h"
+#include "heart/core/parallel.h"
 #include "heart/linalg/blas.h"
 
 namespace heart {
@@ -69,8 +71,9 @@ void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
   supernode_of_.resize(n_);
   for (int s = 0; s < nsuper_; ++s)
     for (int k = super_[s]; k < super_[s + 1]; ++k) supernode_of_[k] = s;
-  std::vector<int> inverse(n_);
-  for (int k = 0; k < n_; ++k) inverse[perm_[k]] = k;
+  inverse_.resize(n_);
+  for (int k = 0; k < n_; ++k) inverse_[perm_[k]] = k;
+  const std::vector<int>& inverse = inverse_;
 
   // Where each value of M lands in the supernodal blocks: column min(k_i, k_j), row max.
   // The kept entries are gathered per supernode (as (row, column) of L), placed with a map from
@@ -111,75 +114,181 @@ void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
       fail_runtime("SupernodalLDL: the matrix has no diagonal entry in row {}", j);
   sign_.assign(n_, 1.0);
   scale_.assign(n_, 0.0);
+  schedule();
+}
+
+// Subtrees of the supernodal elimination tree for the threads: split the heaviest subtree
+// into its children (its own supernode joins the sequential top) until the subtrees share
+// out evenly, by largest first, over the threads, or the top would take more than 60% of
+// the work (its large supernodes run well on parallel BLAS: on the 80k beat mesh the split
+// cut a factorisation from 0.88 to 0.76 s). Work per supernode: its update and
+// factorisation flops, about nscol nsrow^2.
+void SupernodalLDL::schedule() {
+  const int threads = thread_count();
+  subtrees_.assign(threads, {});
+  in_subtree_.assign(nsuper_, -1);
+  std::vector<int> parent(nsuper_, -1), first(nsuper_);
+  std::vector<std::vector<int>> children(nsuper_);
+  std::vector<double> work(nsuper_);
+  double total = 0;
+  for (int s = 0; s < nsuper_; ++s) {
+    const double ncol = super_[s + 1] - super_[s], nrow = row_ptr_[s + 1] - row_ptr_[s];
+    work[s] = ncol * nrow * nrow;
+    first[s] = s;
+  }
+  for (int s = 0; s < nsuper_; ++s) {
+    const int ncol = super_[s + 1] - super_[s];
+    if (row_ptr_[s + 1] - row_ptr_[s] > ncol) {
+      parent[s] = supernode_of_[rows_[row_ptr_[s] + ncol]];
+      children[parent[s]].push_back(s);
+    }
+  }
+  std::vector<double> subtree(work);
+  for (int s = 0; s < nsuper_; ++s)  // postordered: children before parents
+    if (parent[s] >= 0) {
+      subtree[parent[s]] += subtree[s];
+      first[parent[s]] = std::min(first[parent[s]], first[s]);
+    }
+  std::vector<int> candidates;
+  for (int s = 0; s < nsuper_; ++s)
+    if (parent[s] < 0) candidates.push_back(s), total += subtree[s];
+  if (threads < 2 || total == 0) return;
+  // Largest first onto the least loaded thread; the imbalance of that assignment.
+  auto assign = [&](std::vector<std::vector<int>>* out) {
+    std::vector<int> order = candidates;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return subtree[a] > subtree[b]; });
+    std::vector<double> load(threads, 0.0);
+    for (int c : order) {
+      const int t = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
+      load[t] += subtree[c];
+      if (out) (*out)[t].push_back(c);
+    }
+    double sum = 0;
+    for (double l : load) sum += l;
+    return *std::max_element(load.begin(), load.end()) / (sum / threads);
+  };
+  double top = 0;
+  for (int split = 0; split < 256 && assign(nullptr) > 1.05; ++split) {
+    const auto heaviest = std::max_element(candidates.begin(), candidates.end(),
+                                           [&](int a, int b) { return subtree[a] < subtree[b]; });
+    const int h = *heaviest;
+    if (children[h].empty() || top + work[h] > 0.6 * total) break;
+    top += work[h];
+    candidates.erase(heaviest);
+    candidates.insert(candidates.end(), children[h].begin(), children[h].end());
+  }
+  std::vector<std::vector<int>> roots(threads);
+  assign(&roots);
+  for (int t = 0; t < threads; ++t) {
+    std::sort(roots[t].begin(), roots[t].end());
+    for (int r : roots[t]) {
+      subtrees_[t].push_back({first[r], r});
+      for (int s = first[r]; s <= r; ++s) in_subtree_[s] = t;
+    }
+  }
+}
+
+// Supernode s: the updates of every earlier supernode d with rows in its columns (listed in
+// head_[s]; position_[d] is where d's next rows start), then its own factorisation, then s
+// listed for the supernode its next rows fall in. link(d, target) lists d for target.
+template <class Link>
+void SupernodalLDL::left_looking(int s, Workspace& w, Result& result, const Link& link) {
+  const int k1 = super_[s], k2 = super_[s + 1];
+  const int nsrow = row_ptr_[s + 1] - row_ptr_[s];
+  double* Ls = values_.data() + value_ptr_[s];
+  for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) w.map[rows_[p]] = p - row_ptr_[s];
+  // In increasing order, whatever order the threads listed them in: the sums, and so the
+  // factor, do not depend on the thread count or timing.
+  w.descendants.clear();
+  for (int d = head_[s]; d >= 0; d = next_[d]) w.descendants.push_back(d);
+  std::sort(w.descendants.begin(), w.descendants.end());
+  for (const int d : w.descendants) {
+    const int ndcol = super_[d + 1] - super_[d];
+    const int ndrow = row_ptr_[d + 1] - row_ptr_[d];
+    const int* drows = rows_.data() + row_ptr_[d];
+    const int p1 = position_[d];
+    int p2 = p1;
+    while (p2 < ndrow && drows[p2] < k2) ++p2;
+    const int m = ndrow - p1, n = p2 - p1;  // update rows, and columns (those in s)
+    const double* Ld = values_.data() + value_ptr_[d];
+    // C = L_d(p1:, :) S_d L_d(p1:p2, :)'.
+    w.scaled.resize(static_cast<size_t>(n) * ndcol);
+    for (int c = 0; c < ndcol; ++c) {
+      const double sg = sign_[super_[d] + c];
+      for (int i = 0; i < n; ++i)
+        w.scaled[i + static_cast<size_t>(c) * n] = sg * Ld[p1 + i + static_cast<size_t>(c) * ndrow];
+    }
+    w.update.resize(static_cast<size_t>(m) * n);
+    dgemm_("N", "T", &m, &n, &ndcol, &kOne, Ld + p1, &ndrow, w.scaled.data(), &n, &kZero,
+           w.update.data(), &m);
+    for (int j = 0; j < n; ++j) {
+      double* column = Ls + static_cast<size_t>(drows[p1 + j] - k1) * nsrow;
+      const double* u = w.update.data() + static_cast<size_t>(j) * m;
+      for (int i = j; i < m; ++i) column[w.map[drows[p1 + i]]] -= u[i];
+    }
+    position_[d] = p2;
+    if (p2 < ndrow) link(d, supernode_of_[drows[p2]]);
+  }
+  for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) w.map[rows_[p]] = -1;
+  factor_supernode(s, w, result);
+  const int nscol = k2 - k1;
+  if (nsrow > nscol) {
+    position_[s] = nscol;
+    link(s, supernode_of_[rows_[row_ptr_[s] + nscol]]);
+  }
 }
 
 SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>& M, double shift,
                                                int shifted) {
-  if (!analyzed()) analyze(M);
-  if (M.nonZeros() != static_cast<long>(destination_.size()) || M.rows() != n_ || !M.isCompressed())
-    fail_runtime("SupernodalLDL: the matrix's pattern is not the analysed one");
+  if (!analyzed() || M.nonZeros() != static_cast<long>(destination_.size()) || M.rows() != n_)
+    analyze(M);
+  if (!M.isCompressed()) fail_runtime("SupernodalLDL: a compressed matrix is needed");
   values_.assign(static_cast<size_t>(value_count_), 0.0);
   const double* x = M.valuePtr();
   for (size_t e = 0; e < destination_.size(); ++e)
     if (destination_[e] >= 0) values_[destination_[e]] += x[e];
   for (int j = 0; j < std::min(shifted, n_); ++j) values_[diagonal_[j]] += shift;
-  std::vector<int> inverse(n_);
-  for (int k = 0; k < n_; ++k) inverse[perm_[k]] = k;
-  for (int j = 0; j < n_; ++j) scale_[inverse[j]] = std::abs(values_[diagonal_[j]]);
+  for (int j = 0; j < n_; ++j) scale_[inverse_[j]] = std::abs(values_[diagonal_[j]]);
+  head_.assign(nsuper_, -1);
+  next_.assign(nsuper_, -1);
+  position_.assign(nsuper_, 0);
+  auto link = [this](int d, int target) {
+    next_[d] = head_[target];
+    head_[target] = d;
+  };
 
+  // The subtrees on their threads, one BLAS thread each. A supernode in a subtree only lists
+  // its descendants, all in the subtree, except for the top's supernodes, whose lists the
+  // threads share under a lock.
+  const int threads = static_cast<int>(subtrees_.size());
+  std::vector<Result> results(std::max(threads, 1));
+  std::mutex top_lists;
+  set_blas_threads(1);
+  parallel_for(
+      threads,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t t = begin; t < end; ++t) {
+          Workspace w;
+          w.map.assign(n_, -1);
+          for (const auto& [lo, hi] : subtrees_[t])
+            for (int s = lo; s <= hi && !results[t].breakdown; ++s)
+              left_looking(s, w, results[t], [&](int d, int target) {
+                if (in_subtree_[target] == static_cast<int>(t)) return link(d, target);
+                const std::lock_guard<std::mutex> lock(top_lists);
+                link(d, target);
+              });
+        }
+      },
+      1);
   Result result;
-  const ParallelBlas blas;
-  // Left-looking: supernode s gathers the updates of every earlier supernode d with rows in
-  // its columns. head[s] lists those d; position[d] is where d's next rows start.
-  std::vector<int> head(nsuper_, -1), next(nsuper_, -1), position(nsuper_, 0), map(n_, -1);
-  std::vector<double> update, scaled;
-  for (int s = 0; s < nsuper_ && !result.breakdown; ++s) {
-    const int k1 = super_[s], k2 = super_[s + 1];
-    const int nsrow = row_ptr_[s + 1] - row_ptr_[s];
-    double* Ls = values_.data() + value_ptr_[s];
-    for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) map[rows_[p]] = p - row_ptr_[s];
-    for (int d = head[s]; d >= 0;) {
-      const int d_next = next[d];
-      const int ndcol = super_[d + 1] - super_[d];
-      const int ndrow = row_ptr_[d + 1] - row_ptr_[d];
-      const int* drows = rows_.data() + row_ptr_[d];
-      const int p1 = position[d];
-      int p2 = p1;
-      while (p2 < ndrow && drows[p2] < k2) ++p2;
-      const int m = ndrow - p1, n = p2 - p1;  // update rows, and columns (those in s)
-      const double* Ld = values_.data() + value_ptr_[d];
-      // C = L_d(p1:, :) S_d L_d(p1:p2, :)'.
-      scaled.resize(static_cast<size_t>(n) * ndcol);
-      for (int c = 0; c < ndcol; ++c) {
-        const double sg = sign_[super_[d] + c];
-        for (int i = 0; i < n; ++i)
-          scaled[i + static_cast<size_t>(c) * n] = sg * Ld[p1 + i + static_cast<size_t>(c) * ndrow];
-      }
-      update.resize(static_cast<size_t>(m) * n);
-      dgemm_("N", "T", &m, &n, &ndcol, &kOne, Ld + p1, &ndrow, scaled.data(), &n, &kZero,
-             update.data(), &m);
-      for (int j = 0; j < n; ++j) {
-        double* column = Ls + static_cast<size_t>(drows[p1 + j] - k1) * nsrow;
-        const double* u = update.data() + static_cast<size_t>(j) * m;
-        for (int i = j; i < m; ++i) column[map[drows[p1 + i]]] -= u[i];
-      }
-      position[d] = p2;
-      if (p2 < ndrow) {
-        const int target = supernode_of_[drows[p2]];
-        next[d] = head[target];
-        head[target] = d;
-      }
-      d = d_next;
-    }
-    for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) map[rows_[p]] = -1;
-    factor_supernode(s, result);
-    const int nscol = k2 - k1;
-    if (nsrow > nscol) {
-      position[s] = nscol;
-      const int target = supernode_of_[rows_[row_ptr_[s] + nscol]];
-      next[s] = head[target];
-      head[target] = s;
-    }
+  for (const Result& r : results) result.breakdown = result.breakdown || r.breakdown;
+  // The top, on one thread with parallel BLAS.
+  {
+    const ParallelBlas blas;
+    Workspace w;
+    w.map.assign(n_, -1);
+    for (int s = 0; s < nsuper_ && !result.breakdown; ++s)
+      if (in_subtree_[s] < 0) left_looking(s, w, result, link);
   }
   for (int k = 0; k < n_ && !result.breakdown; ++k)
     if (sign_[k] < 0) ++result.negative_pivots;
@@ -188,12 +297,12 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
 
 // The supernode's own columns, right-looking by panels: each panel's diagonal block
 // unblocked, the rows below by a triangular solve, the later columns by one matrix product.
-void SupernodalLDL::factor_supernode(int s, Result& result) {
+void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
   const int k1 = super_[s], nscol = super_[s + 1] - k1;
   const int ld = row_ptr_[s + 1] - row_ptr_[s];
   double* L = values_.data() + value_ptr_[s];
   auto at = [&](int i, int j) -> double& { return L[i + static_cast<size_t>(j) * ld]; };
-  std::vector<double> scaled;
+  std::vector<double>& scaled = w.scaled;
   for (int jb = 0; jb < nscol; jb += kPanel) {
     const int b = std::min(kPanel, nscol - jb);
     for (int j = jb; j < jb + b; ++j) {

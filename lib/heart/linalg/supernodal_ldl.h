@@ -41,10 +41,24 @@ class SupernodalLDL {
   double factor_flops() const { return flops_; }
 
  private:
-  void factor_supernode(int s, Result& result);
+  struct Workspace {
+    std::vector<int> map;  // row -> place in the current supernode's rows, else -1
+    std::vector<double> update, scaled;
+    std::vector<int> descendants;
+  };
+  void schedule();
+  template <class Link>
+  void left_looking(int s, Workspace& w, Result& result, const Link& link);
+  void factor_supernode(int s, Workspace& w, Result& result);
 
   int n_ = 0, nsuper_ = 0;
-  std::vector<int> perm_;        // row k of P M P' is row perm_[k] of M
+  std::vector<int> perm_;     // row k of P M P' is row perm_[k] of M
+  std::vector<int> inverse_;  // and row j of M is row inverse_[j] of P M P'
+  // Per thread, the [first, last] supernode ranges of its subtrees; per supernode, its
+  // thread, -1 for the top (after them, in order, with parallel BLAS).
+  std::vector<std::vector<std::pair<int, int>>> subtrees_;
+  std::vector<int> in_subtree_;
+  std::vector<int> head_, next_, position_;  // the left-looking lists, per supernode
   std::vector<int> super_;       // supernode s has the columns super_[s] .. super_[s + 1]
   std::vector<int> row_ptr_;     // its rows are rows_[row_ptr_[s] .. row_ptr_[s + 1]]
   std::vector<long> value_ptr_;  // its values (column-major, leading dimension its row count)

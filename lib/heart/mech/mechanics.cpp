@@ -459,7 +459,7 @@ NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max)
   const double r0 = R.norm();
   // What round-off leaves of a residual: 100 eps (largest stiffness) (largest coordinate).
   const double roundoff = 100 * std::numeric_limits<double>::epsilon() *
-                          K.matrix().diagonal().cwiseAbs().maxCoeff() * x.cwiseAbs().maxCoeff();
+                          K.diagonal().cwiseAbs().maxCoeff() * x.cwiseAbs().maxCoeff();
   double e0 = 0, last_energy_norm = kInf;
   Points trial = x;
   for (int it = 0;; ++it) {
