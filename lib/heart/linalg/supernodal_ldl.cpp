@@ -21,6 +21,9 @@ constexpr int kIncrement = 1;
 constexpr double kBreakdown = 1e-13;
 // Columns of a supernode factorised together before the BLAS 3 update of the others.
 constexpr int kPanel = 64;
+// Groups of subtrees run side by side, fixed whatever the thread count (which only decides
+// how many run at once), so that the solves' sums are grouped alike: two, for two cores.
+constexpr int kGroups = 2;
 }  // namespace
 
 void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
@@ -117,14 +120,14 @@ void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
   schedule();
 }
 
-// Subtrees of the supernodal elimination tree for the threads: split the heaviest subtree
-// into its children (its own supernode joins the sequential top) until the subtrees share
-// out evenly, by largest first, over the threads, or the top would take more than 60% of
+// Subtrees of the supernodal elimination tree in kGroups groups, for threads: split the heaviest
+// subtree into its children (its own supernode joins the sequential top) until the subtrees share
+// out evenly, by largest first, over the groups, or the top would take more than 60% of
 // the work (its large supernodes run well on parallel BLAS: on the 80k beat mesh the split
 // cut a factorisation from 0.88 to 0.76 s). Work per supernode: its update and
 // factorisation flops, about nscol nsrow^2.
 void SupernodalLDL::schedule() {
-  const int threads = thread_count();
+  const int threads = kGroups;
   subtrees_.assign(threads, {});
   in_subtree_.assign(nsuper_, -1);
   std::vector<int> parent(nsuper_, -1), first(nsuper_);
@@ -152,7 +155,7 @@ void SupernodalLDL::schedule() {
   std::vector<int> candidates;
   for (int s = 0; s < nsuper_; ++s)
     if (parent[s] < 0) candidates.push_back(s), total += subtree[s];
-  if (threads < 2 || total == 0) return;
+  if (total == 0) return;
   // Largest first onto the least loaded thread; the imbalance of that assignment.
   auto assign = [&](std::vector<std::vector<int>>* out) {
     std::vector<int> order = candidates;
@@ -341,27 +344,34 @@ void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
   }
 }
 
+// The subtrees' supernodes by group on threads, the top's alone. Forward: a subtree's
+// updates of its own rows go in place, those of the top's rows into its group's accumulator,
+// added after in group order; backward: the top first, then the subtrees. The sums are grouped
+// the same way whatever the thread count, so the solution does not depend on it.
 Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
   if (b.size() != n_) fail_runtime("SupernodalLDL: a right-hand side of the wrong size");
   Eigen::VectorXd y(n_);
   for (int k = 0; k < n_; ++k) y[k] = b[perm_[k]];
-  std::vector<double> t;
-  // L y = P b.
-  for (int s = 0; s < nsuper_; ++s) {
+  const int groups = static_cast<int>(subtrees_.size());
+  std::vector<std::vector<double>> outside(groups);
+  auto forward = [&](int s, std::vector<double>& t, double* elsewhere, int group) {
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
     const int ld = row_ptr_[s + 1] - row_ptr_[s], below = ld - nscol;
     const double* L = values_.data() + value_ptr_[s];
     dtrsv_("L", "N", "N", &nscol, L, &ld, y.data() + k1, &kIncrement);
-    if (below == 0) continue;
+    if (below == 0) return;
     t.assign(below, 0.0);
     dgemv_("N", &below, &nscol, &kOne, L + nscol, &ld, y.data() + k1, &kIncrement, &kZero, t.data(),
            &kIncrement);
     const int* r = rows_.data() + row_ptr_[s] + nscol;
-    for (int i = 0; i < below; ++i) y[r[i]] -= t[i];
-  }
-  for (int k = 0; k < n_; ++k) y[k] *= sign_[k];
-  // L' x = S y.
-  for (int s = nsuper_ - 1; s >= 0; --s) {
+    for (int i = 0; i < below; ++i) {
+      if (elsewhere && in_subtree_[supernode_of_[r[i]]] != group)
+        elsewhere[r[i]] += t[i];
+      else
+        y[r[i]] -= t[i];
+    }
+  };
+  auto backward = [&](int s, std::vector<double>& t) {
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
     const int ld = row_ptr_[s + 1] - row_ptr_[s], below = ld - nscol;
     const double* L = values_.data() + value_ptr_[s];
@@ -373,7 +383,39 @@ Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
              y.data() + k1, &kIncrement);
     }
     dtrsv_("L", "T", "N", &nscol, L, &ld, y.data() + k1, &kIncrement);
-  }
+  };
+  // L y = P b.
+  parallel_for(
+      groups,
+      [&](std::size_t begin, std::size_t end) {
+        std::vector<double> t;
+        for (std::size_t g = begin; g < end; ++g) {
+          outside[g].assign(n_, 0.0);
+          for (const auto& [lo, hi] : subtrees_[g])
+            for (int s = lo; s <= hi; ++s) forward(s, t, outside[g].data(), static_cast<int>(g));
+        }
+      },
+      1);
+  std::vector<double> t;
+  for (int s = 0; s < nsuper_; ++s)
+    if (in_subtree_[s] < 0) {
+      for (int k = super_[s]; k < super_[s + 1]; ++k)
+        for (int g = 0; g < groups; ++g) y[k] -= outside[g][k];
+      forward(s, t, nullptr, -1);
+    }
+  for (int k = 0; k < n_; ++k) y[k] *= sign_[k];
+  // L' x = S y.
+  for (int s = nsuper_ - 1; s >= 0; --s)
+    if (in_subtree_[s] < 0) backward(s, t);
+  parallel_for(
+      groups,
+      [&](std::size_t begin, std::size_t end) {
+        std::vector<double> t;
+        for (std::size_t g = begin; g < end; ++g)
+          for (auto it = subtrees_[g].rbegin(); it != subtrees_[g].rend(); ++it)
+            for (int s = it->second; s >= it->first; --s) backward(s, t);
+      },
+      1);
   Eigen::VectorXd x(n_);
   for (int k = 0; k < n_; ++k) x[perm_[k]] = y[k];
   return x;

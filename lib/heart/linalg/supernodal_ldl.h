@@ -54,8 +54,8 @@ class SupernodalLDL {
   int n_ = 0, nsuper_ = 0;
   std::vector<int> perm_;     // row k of P M P' is row perm_[k] of M
   std::vector<int> inverse_;  // and row j of M is row inverse_[j] of P M P'
-  // Per thread, the [first, last] supernode ranges of its subtrees; per supernode, its
-  // thread, -1 for the top (after them, in order, with parallel BLAS).
+  // Per group (run side by side), the [first, last] supernode ranges of its subtrees; per
+  // supernode, its group, -1 for the top (after them, in order, with parallel BLAS).
   std::vector<std::vector<std::pair<int, int>>> subtrees_;
   std::vector<int> in_subtree_;
   std::vector<int> head_, next_, position_;  // the left-looking lists, per supernode
