@@ -27,6 +27,7 @@ class SupernodalLDL {
   // The pattern of M (both triangles stored), ordered and split into supernodes by CHOLMOD.
   void analyze(const Eigen::SparseMatrix<double>& M);
   bool analyzed() const { return n_ > 0; }
+  int size() const { return n_; }
 
   struct Result {
     bool breakdown = false;  // a vanishing pivot: the factor is unusable

@@ -301,8 +301,7 @@ bool StaticSolver::factorise(const BlockMatrix& K, double shift) {
 
 Eigen::VectorXd StaticSolver::factor_solve(const Eigen::VectorXd& b) const {
   if (factor_ != Factor::saddle_point) return cholesky_.solve(b);
-  const BlockMatrix& K = problem_.matrix();
-  Eigen::VectorXd e = Eigen::VectorXd::Zero(K.saddle_point().rows());
+  Eigen::VectorXd e = Eigen::VectorXd::Zero(ldl_.size());
   e.head(b.size()) = b;
   return ldl_.solve(e).head(b.size());
 }
@@ -362,15 +361,18 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   // pivoting its LDL' solves to about 1e-7 relative (the pressures' scale is K, the rest's C),
   // and one or two CG iterations take that to options_.cg_tolerance. If they do not, the
   // condensed tangent's Cholesky takes over.
+  auto solve_with = [&](const auto& solver) {
+    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return solver.solve(b); }, low_rank);
+    dx = solver.solve(rhs);
+    lr.correct(dx);
+  };
   auto solve_fresh = [&](double shift) {
     if (factor_ == Factor::saddle_point) {
       if (cg(options_.cg_tolerance, kRefinementIterations, shift, dx)) return true;
       spdlog::debug("CG on the fresh saddle-point factor did not converge: Cholesky");
       return false;
     }
-    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return cholesky_.solve(b); }, low_rank);
-    dx = cholesky_.solve(rhs);
-    lr.correct(dx);
+    solve_with(cholesky_);
     return true;
   };
   if (problem_.symmetric()) {
@@ -404,9 +406,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
     ++report.lu_factorisations;
     factor_ = Factor::none;
     lu_.factorize(K.matrix());
-    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return lu_.solve(b); }, low_rank);
-    dx = lu_.solve(rhs);
-    lr.correct(dx);
+    solve_with(lu_);
   }
   report.solve_seconds += start.seconds();
   return dx;
