@@ -28,6 +28,7 @@
 #include "heart/core/parallel.h"
 #include "heart/core/stopwatch.h"
 #include "heart/io/vtk_files.h"
+#include "heart/linalg/blas.h"
 #include "heart/linalg/sparse_cholesky.h"
 #include "heart/linalg/supernodal_ldl.h"
 #include "heart/mech/solid.h"

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include "heart/core/error.h"
+#include "heart/linalg/blas.h"
 #include "heart/linalg/sparse_cholesky.h"
 
 using namespace heart;

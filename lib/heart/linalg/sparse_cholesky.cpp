@@ -1,6 +1,7 @@
 #include "heart/linalg/sparse_cholesky.h"
 
 #include "heart/core/error.h"
+#include "heart/linalg/blas.h"
 
 namespace heart {
 

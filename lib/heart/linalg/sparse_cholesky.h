@@ -6,8 +6,6 @@
 #include <Eigen/Sparse>
 #include <Eigen/UmfPackSupport>
 
-#include "heart/linalg/blas.h"
-
 namespace heart {
 
 class SparseCholesky {

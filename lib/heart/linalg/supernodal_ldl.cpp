@@ -76,7 +76,6 @@ void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
     for (int k = super_[s]; k < super_[s + 1]; ++k) supernode_of_[k] = s;
   inverse_.resize(n_);
   for (int k = 0; k < n_; ++k) inverse_[perm_[k]] = k;
-  const std::vector<int>& inverse = inverse_;
 
   // Where each value of M lands in the supernodal blocks: column min(k_i, k_j), row max.
   // The kept entries are gathered per supernode (as (row, column) of L), placed with a map from
@@ -84,7 +83,7 @@ void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
   std::vector<std::vector<std::pair<int, int>>> by_supernode(nsuper_);
   for (int j = 0; j < n_; ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(M, j); it; ++it) {
-      const int ki = inverse[it.row()], kj = inverse[j];
+      const int ki = inverse_[it.row()], kj = inverse_[j];
       if (ki >= kj) by_supernode[supernode_of_[kj]].push_back({ki, kj});
     }
   std::vector<int> map(n_, -1);
@@ -106,7 +105,7 @@ void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
   for (int j = 0; j < n_; ++j)
     for (Eigen::SparseMatrix<double>::InnerIterator it(M, j); it; ++it) {
       const long e = &it.value() - M.valuePtr();
-      const int ki = inverse[it.row()], kj = inverse[j];
+      const int ki = inverse_[it.row()], kj = inverse_[j];
       if (ki < kj) continue;
       const int s = supernode_of_[kj];
       destination_[e] = place[s][cursor[s]++];
@@ -127,8 +126,7 @@ void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
 // cut a factorisation from 0.88 to 0.76 s). Work per supernode: its update and
 // factorisation flops, about nscol nsrow^2.
 void SupernodalLDL::schedule() {
-  const int threads = kGroups;
-  subtrees_.assign(threads, {});
+  subtrees_.assign(kGroups, {});
   in_subtree_.assign(nsuper_, -1);
   std::vector<int> parent(nsuper_, -1), first(nsuper_);
   std::vector<std::vector<int>> children(nsuper_);
@@ -160,7 +158,7 @@ void SupernodalLDL::schedule() {
   auto assign = [&](std::vector<std::vector<int>>* out) {
     std::vector<int> order = candidates;
     std::sort(order.begin(), order.end(), [&](int a, int b) { return subtree[a] > subtree[b]; });
-    std::vector<double> load(threads, 0.0);
+    std::vector<double> load(kGroups, 0.0);
     for (int c : order) {
       const int t = static_cast<int>(std::min_element(load.begin(), load.end()) - load.begin());
       load[t] += subtree[c];
@@ -168,7 +166,7 @@ void SupernodalLDL::schedule() {
     }
     double sum = 0;
     for (double l : load) sum += l;
-    return *std::max_element(load.begin(), load.end()) / (sum / threads);
+    return *std::max_element(load.begin(), load.end()) / (sum / kGroups);
   };
   double top = 0;
   for (int split = 0; split < 256 && assign(nullptr) > 1.05; ++split) {
@@ -180,9 +178,9 @@ void SupernodalLDL::schedule() {
     candidates.erase(heaviest);
     candidates.insert(candidates.end(), children[h].begin(), children[h].end());
   }
-  std::vector<std::vector<int>> roots(threads);
+  std::vector<std::vector<int>> roots(kGroups);
   assign(&roots);
-  for (int t = 0; t < threads; ++t) {
+  for (int t = 0; t < kGroups; ++t) {
     std::sort(roots[t].begin(), roots[t].end());
     for (int r : roots[t]) {
       subtrees_[t].push_back({first[r], r});
@@ -263,12 +261,12 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
   // The subtrees on their threads, one BLAS thread each. A supernode in a subtree only lists
   // its descendants, all in the subtree, except for the top's supernodes, whose lists the
   // threads share under a lock.
-  const int threads = static_cast<int>(subtrees_.size());
-  std::vector<Result> results(std::max(threads, 1));
+  const int groups = static_cast<int>(subtrees_.size());
+  std::vector<Result> results(std::max(groups, 1));
   std::mutex top_lists;
   set_blas_threads(1);
   parallel_for(
-      threads,
+      groups,
       [&](std::size_t begin, std::size_t end) {
         for (std::size_t t = begin; t < end; ++t) {
           Workspace w;

@@ -155,25 +155,37 @@ const Eigen::SparseMatrix<double>& BlockMatrix::matrix() const {
   return full_;
 }
 
-void BlockMatrix::build_saddle_point() const {
-  saddle_structure_.clear();
+template <class Visit>
+int BlockMatrix::for_each_patch_dof(const Visit& visit) const {
+  int term = 0;
   for (const PatchTerms& terms : patches_)
-    saddle_structure_.emplace_back(terms.count, terms.ptr, terms.node);
-  const int n = free_dofs();
-  // (free dof, term, entry * 3 + component), in term order.
-  struct Coupling {
-    int dof, term, slot;
-  };
-  std::vector<Coupling> couplings;
-  int terms_total = 0;
-  for (const PatchTerms& terms : patches_) {
-    for (int t = 0; t < terms.count; ++t, ++terms_total)
+    for (int t = 0; t < terms.count; ++t, ++term)
       for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
         for (int i = 0; i < 3; ++i) {
           const int f = free_[3 * terms.node[e] + i];
-          if (f >= 0) couplings.push_back({f, terms_total, 3 * e + i});
+          if (f >= 0) visit(term, terms.s[t], terms.g[e][i], f);
         }
-  }
+  return term;
+}
+
+std::vector<std::tuple<int, const int*, const int*>> BlockMatrix::patch_structure() const {
+  std::vector<std::tuple<int, const int*, const int*>> structure;
+  for (const PatchTerms& terms : patches_)
+    structure.emplace_back(terms.count, terms.ptr, terms.node);
+  return structure;
+}
+
+void BlockMatrix::build_saddle_point() const {
+  saddle_structure_ = patch_structure();
+  const int n = free_dofs();
+  // (free dof, term), in term order.
+  struct Coupling {
+    int dof, term;
+  };
+  std::vector<Coupling> couplings;
+  const int terms_total = for_each_patch_dof([&](int term, double, double, int f) {
+    couplings.push_back({f, term});
+  });
   const int size = n + terms_total;
   std::vector<Index> outer(size + 1, 0);
   for (int j = 0; j < n; ++j) outer[j + 1] = A_.outerIndexPtr()[j + 1] - A_.outerIndexPtr()[j];
@@ -219,10 +231,7 @@ void BlockMatrix::build_saddle_point() const {
 
 const Eigen::SparseMatrix<double>& BlockMatrix::saddle_point() const {
   if (saddle_current_) return saddle_;
-  std::vector<std::tuple<int, const int*, const int*>> structure;
-  for (const PatchTerms& terms : patches_)
-    structure.emplace_back(terms.count, terms.ptr, terms.node);
-  if (structure != saddle_structure_ || saddle_.rows() == 0) build_saddle_point();
+  if (saddle_.rows() == 0 || patch_structure() != saddle_structure_) build_saddle_point();
   const int n = free_dofs();
   double* v = saddle_.valuePtr();
   for (int j = 0; j < n; ++j) {
@@ -230,20 +239,15 @@ const Eigen::SparseMatrix<double>& BlockMatrix::saddle_point() const {
     std::copy_n(A_.valuePtr() + first, count, v + saddle_.outerIndexPtr()[j]);
   }
   std::size_t c = 0;
-  int t_total = 0;
+  for_each_patch_dof([&](int, double s, double g, int) {
+    const double value = std::sqrt(std::abs(s)) * g;
+    v[saddle_coupling_[0][c]] = value;
+    v[saddle_coupling_[1][c]] = value;
+    ++c;
+  });
+  int term = 0;
   for (const PatchTerms& terms : patches_)
-    for (int t = 0; t < terms.count; ++t, ++t_total) {
-      const double root = std::sqrt(std::abs(terms.s[t]));
-      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
-        for (int i = 0; i < 3; ++i)
-          if (free_[3 * terms.node[e] + i] >= 0) {
-            const double value = root * terms.g[e][i];
-            v[saddle_coupling_[0][c]] = value;
-            v[saddle_coupling_[1][c]] = value;
-            ++c;
-          }
-      v[saddle_diagonal_[t_total]] = terms.s[t] < 0 ? 1.0 : -1.0;
-    }
+    for (int t = 0; t < terms.count; ++t) v[saddle_diagonal_[term++]] = terms.s[t] < 0 ? 1.0 : -1.0;
   saddle_current_ = true;
   return saddle_;
 }
@@ -257,13 +261,7 @@ int BlockMatrix::saddle_point_negative_terms() const {
 
 Eigen::VectorXd BlockMatrix::diagonal() const {
   Eigen::VectorXd d = A_.diagonal();
-  for (const PatchTerms& terms : patches_)
-    for (int t = 0; t < terms.count; ++t)
-      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
-        for (int i = 0; i < 3; ++i) {
-          const int f = free_[3 * terms.node[e] + i];
-          if (f >= 0) d[f] += terms.s[t] * terms.g[e][i] * terms.g[e][i];
-        }
+  for_each_patch_dof([&](int, double s, double g, int f) { d[f] += s * g * g; });
   return d;
 }
 

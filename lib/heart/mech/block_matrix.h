@@ -101,6 +101,13 @@ class BlockMatrix {
   mutable std::vector<std::tuple<int, const int*, const int*>> saddle_structure_;
   mutable std::vector<int> saddle_coupling_[2], saddle_diagonal_;
   void build_saddle_point() const;
+  // What the saddle-point form's pattern depends on: per set of patch terms, its count and
+  // its ptr and node arrays.
+  std::vector<std::tuple<int, const int*, const int*>> patch_structure() const;
+  // visit(term, s_t, g_e[i], free dof) for every patch entry's free component, terms numbered
+  // across the sets; returns the number of terms.
+  template <class Visit>
+  int for_each_patch_dof(const Visit& visit) const;
   bool has_patches_ = false;
   std::uint64_t id_;
 };

@@ -285,8 +285,8 @@ std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
           {"linear_solve_s", solve_seconds}};
 }
 
-bool StaticSolver::factorise(const BlockMatrix& K, double shift) {
-  if (options_.saddle_point && K.has_patch_terms()) {
+bool StaticSolver::factorise(const BlockMatrix& K, double shift, bool saddle_point) {
+  if (saddle_point && options_.saddle_point && K.has_patch_terms()) {
     const auto& M = K.saddle_point();
     const auto r = ldl_.factorize(M, shift, K.free_dofs());
     if (!r.breakdown) {
@@ -378,9 +378,8 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   if (problem_.symmetric()) {
     bool positive = factorise(K, 0);
     if (positive && !solve_fresh(0)) {
-      factor_ = Factor::condensed;
       ++report.factorisations;
-      positive = cholesky_.try_factorize(K.matrix()) && solve_fresh(0);
+      positive = factorise(K, 0, false) && solve_fresh(0);
     }
     if (positive) {
       done = true;

@@ -215,9 +215,9 @@ class StaticSolver {
   double forcing(const std::vector<double>& residuals, double target, double forcing_max);
 
   // Factorises the tangent plus shift I on the free dofs: false if that is not positive
-  // definite. The saddle-point form where options_.saddle_point asks for it, else (or if its
-  // LDL' breaks down) the condensed tangent by Cholesky.
-  bool factorise(const BlockMatrix& K, double shift);
+  // definite. The saddle-point form where options_.saddle_point asks for it and saddle_point
+  // allows it, else (or if its LDL' breaks down) the condensed tangent by Cholesky.
+  bool factorise(const BlockMatrix& K, double shift, bool saddle_point = true);
   Eigen::VectorXd factor_solve(const Eigen::VectorXd& b) const;  // by the last factor
 
   enum class Factor { none, condensed, saddle_point };
