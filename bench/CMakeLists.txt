@@ -19,3 +19,5 @@ if(MUMPS_INCLUDE_DIR AND MUMPS_SEQ_INCLUDE_DIR AND DMUMPS_SEQ_LIBRARY AND MUMPS_
   target_link_libraries(factor_fill PRIVATE ${DMUMPS_SEQ_LIBRARY} ${MUMPS_COMMON_SEQ_LIBRARY}
                                             ${MPISEQ_SEQ_LIBRARY} ${PORD_SEQ_LIBRARY})
 endif()
+add_executable(assembly assembly.cpp)
+target_link_libraries(assembly PRIVATE heart)

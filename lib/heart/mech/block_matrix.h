@@ -51,6 +51,17 @@ class BlockMatrix {
   int block(int a, int b) const;
   void add(int block, const Eigen::Matrix3d& B);
   void add(int a, int b, const Eigen::Matrix3d& B) { add(block(a, b), B); }
+  // Block k's 9 value slots, (i, j) at 3 i + j: -1 for a fixed dof or a patch-only block.
+  // A caller that adds many blocks in a fixed layout keeps the slots it needs once and adds
+  // through add_at, without the block lookups.
+  const int* slots(int block) const { return &position_[9 * block]; }
+  // values[k] added at slots[k], for the slots of the count given that are not -1.
+  void add_at(const int* slots, const double* values, int count) {
+    double* v = A_.valuePtr();
+    for (int k = 0; k < count; ++k)
+      if (slots[k] >= 0) v[slots[k]] += values[k];
+    full_current_ = saddle_current_ = false;
+  }
   void set_zero() {
     std::fill(A_.valuePtr(), A_.valuePtr() + A_.nonZeros(), 0.0);
     patches_.clear();

@@ -179,11 +179,18 @@ void Solid::add_pattern(BlockPattern& pattern) const {
 
 void Solid::cache_blocks(const BlockMatrix& K) const {
   if (cached_for_ == K.pattern_id()) return;
-  element_blocks_.resize(16 * mesh_.tets.size());
+  element_slots_.resize(144 * mesh_.tets.size());
   for (std::size_t c = 0; c < mesh_.tets.size(); ++c)
     for (int a = 0; a < 4; ++a)
-      for (int b = 0; b < 4; ++b)
-        element_blocks_[16 * c + 4 * a + b] = K.block(mesh_.tets[c][a], mesh_.tets[c][b]);
+      for (int b = 0; b < 4; ++b) {
+        const int k = K.block(mesh_.tets[c][a], mesh_.tets[c][b]);
+        if (k < 0) fail_runtime("Solid: a cell's block outside the matrix's pattern");
+        const int* slots = K.slots(k);
+        // Entry (3 a + i, 3 b + j) of the column-major tangent.
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j)
+            element_slots_[144 * c + 36 * b + 12 * j + 3 * a + i] = slots[3 * i + j];
+      }
   patch_blocks_.clear();
   if (options_.volume == VolumeTreatment::nodal)
     for (int n = 0; n < nodes(); ++n)
@@ -327,22 +334,30 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
       }
       if (K) {
         Eigen::Matrix<double, 12, 12>& Ke = cell_tangent_[c];
-        Ke = V0 * B.transpose() * CC * B;
+        // Fixed-size lazy products: Eigen's default sends these sizes through its blocked
+        // GEMM, several times slower here.
+        const Eigen::Matrix<double, 6, 12> CB = (V0 * CC).lazyProduct(B);
+        Ke.noalias() = B.transpose().lazyProduct(CB);
         const Eigen::Matrix3d Sm = from_voigt(S);
+        const Eigen::Matrix4d G = V0 * (g * Sm).lazyProduct(g.transpose());
         const double d2 = ew * vol.d2U(J) / V0;
         const double p =
             !linearised ? w
                         : linear_cell[c] + (nodal ? 0.25 * (linear_node[t[0]] + linear_node[t[1]] +
                                                             linear_node[t[2]] + linear_node[t[3]])
                                                   : 0.0);
+        // The element's own U'' / V0 d_a d_b' and the pressure's U' v (a_a a_b' - a_b a_a'),
+        // a_a = F^-T g_a = d_a / v (column a of A): (d2 v^2 + p v) A A' as one outer product
+        // of the 12-vector, less p v a_b a_a' per block; and the geometric stiffness of S,
+        // V0 (g_a' S g_b) I.
+        const Eigen::Matrix<double, 3, 4> A = dvc / v;
+        const Eigen::Map<const Eigen::Matrix<double, 12, 1>> a12(A.data());
+        Ke.noalias() += ((d2 * v + p) * v) * a12 * a12.transpose();
         for (int a = 0; a < 4; ++a)
           for (int b = 0; b < 4; ++b) {
-            // Geometric stiffness of S, the element's own U'' / V0 d_a d_b', and the
-            // pressure's U' v (a_a a_b' - a_b a_a') with a_a = F^-T g_a.
-            const Eigen::Vector3d aa = dvc.col(a) / v, ab = dvc.col(b) / v;
-            Ke.block<3, 3>(3 * a, 3 * b) += V0 * (g.row(a) * Sm * g.row(b).transpose())(0, 0) * I3 +
-                                            d2 * dvc.col(a) * dvc.col(b).transpose() +
-                                            p * v * (aa * ab.transpose() - ab * aa.transpose());
+            auto block = Ke.block<3, 3>(3 * a, 3 * b);
+            block.noalias() -= (p * v) * A.col(b) * A.col(a).transpose();
+            block.diagonal().array() += G(a, b);
           }
       }
     }
@@ -359,10 +374,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
           const auto node = static_cast<std::size_t>(t[b]);
           if (node < lo || node >= hi) continue;
           if (force) force->segment<3>(3 * t[b]) += cell_force_[c].segment<3>(3 * b);
-          if (K)
-            for (int a = 0; a < 4; ++a)
-              K->add(element_blocks_[16 * c + 4 * a + b],
-                     cell_tangent_[c].block<3, 3>(3 * a, 3 * b));
+          if (K) K->add_at(&element_slots_[144 * c + 36 * b], cell_tangent_[c].data() + 36 * b, 36);
         }
       }
     });

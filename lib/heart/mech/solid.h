@@ -116,8 +116,10 @@ class Solid final : public SolidBody {
   // of the cell's four nodes.
   std::vector<int> patch_ptr_, patch_;
   std::vector<int> cell_ptr_, cells_, cell_slots_;
-  mutable std::vector<int> element_blocks_, patch_blocks_;  // cached for the last matrix seen
-  mutable std::uint64_t cached_for_ = 0;                    // BlockMatrix::pattern_id of the cache
+  // Cached for the last matrix seen: per cell, the value slots of its tangent, node b's three
+  // columns of the 12 x 12 tangent (column-major) at 144 c + 36 b; per patch, its blocks.
+  mutable std::vector<int> element_slots_, patch_blocks_;
+  mutable std::uint64_t cached_for_ = 0;  // BlockMatrix::pattern_id of the cache
   mutable int inverted_cell_ = -1;
   mutable VolumeLinearisation<4> linearisation_;  // the last tangent's, for the mixed iterate
   // The mixed iterate's pressures at x from the linearisation, per cell (element share) and

@@ -9,6 +9,8 @@
 #include <CGAL/Mesh_criteria_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Random.h>
+#include <CGAL/Spatial_sort_traits_adapter_3.h>
+#include <CGAL/hilbert_sort.h>
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/refine_mesh_3.h>
 
@@ -16,9 +18,11 @@
 #include <vtkImageGaussianSmooth.h>
 #include <vtkNew.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <iostream>
+#include <numeric>
 #include <sstream>
 #include <unordered_map>
 
@@ -108,8 +112,8 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
                       c.exude ? p::exude(p::time_limit = 0) : p::no_exude(),
                       c.manifold ? p::manifold() : p::non_manifold());
 
-  // Myocardial cells, vertices renumbered in order of first use (deterministic: the
-  // triangulation's iteration order is).
+  // Myocardial cells, vertices numbered in order of first use (deterministic: the
+  // triangulation's iteration order is), then renumbered below.
   LabelledMesh out;
   std::unordered_map<Tr::Vertex_handle, int> index;
   std::vector<Eigen::Vector3d> pts;
@@ -128,6 +132,33 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
     out.mesh.tets.push_back(t);
   }
   if (out.mesh.tets.empty()) fail_input("the mesh has no myocardial tetrahedra (label {})", myo);
+  // The triangulation's order is spatially random: a cell's nodes lay thousands of numbers
+  // apart, and every stage that gathers or scatters per cell (assembly above all) missed the
+  // cache on each node. Number the nodes along a Hilbert curve (CGAL's, median policy:
+  // deterministic) and the cells by their nodes, so that neighbours are near in memory.
+  {
+    std::vector<K::Point_3> p;
+    p.reserve(pts.size());
+    for (const auto& q : pts) p.emplace_back(q.x(), q.y(), q.z());
+    std::vector<std::size_t> order(pts.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    using Traits =
+        CGAL::Spatial_sort_traits_adapter_3<K, CGAL::Pointer_property_map<K::Point_3>::type>;
+    CGAL::hilbert_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(p)));
+    std::vector<int> renumbered(pts.size());
+    for (std::size_t i = 0; i < order.size(); ++i) renumbered[order[i]] = static_cast<int>(i);
+    std::vector<Eigen::Vector3d> sorted(pts.size());
+    for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = pts[order[i]];
+    pts.swap(sorted);
+    for (auto& t : out.mesh.tets)
+      for (int& a : t) a = renumbered[a];
+    auto key = [](Tetrahedron t) {
+      std::sort(t.begin(), t.end());
+      return t;
+    };
+    std::sort(out.mesh.tets.begin(), out.mesh.tets.end(),
+              [&](const Tetrahedron& a, const Tetrahedron& b) { return key(a) < key(b); });
+  }
   out.mesh.points.resize(3, static_cast<Eigen::Index>(pts.size()));
   for (std::size_t i = 0; i < pts.size(); ++i) out.mesh.points.col(i) = pts[i];
   orient_positively(out.mesh.points, out.mesh.tets);
