@@ -21,9 +21,14 @@ constexpr int kIncrement = 1;
 constexpr double kBreakdown = 1e-13;
 // Columns of a supernode factorised together before the BLAS 3 update of the others.
 constexpr int kPanel = 64;
+// Columns of the later ones updated by one matrix product after a panel.
+constexpr int kTrailing = 128;
 // Groups of subtrees run side by side, fixed whatever the thread count (which only decides
 // how many run at once), so that the solves' sums are grouped alike: two, for two cores.
 constexpr int kGroups = 2;
+// A top supernode whose descendants' updates take more multiply-adds than this splits them between
+// two threads (below it, starting the threads costs more than it saves).
+constexpr double kSplitUpdateWork = 4e6;
 }  // namespace
 
 void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
@@ -189,50 +194,89 @@ void SupernodalLDL::schedule() {
   }
 }
 
-// Supernode s: the updates of every earlier supernode d with rows in its columns (listed in
-// head_[s]; position_[d] is where d's next rows start), then its own factorisation, then s
-// listed for the supernode its next rows fall in. link(d, target) lists d for target.
-template <class Link>
-void SupernodalLDL::left_looking(int s, Workspace& w, Result& result, const Link& link) {
-  const int k1 = super_[s], k2 = super_[s + 1];
+// Supernode s's columns c1 .. c2 less every descendant d's update, in the order listed (the
+// sums, and so the factor, do not depend on the thread count or timing): C = L_d(q1:, :) S_d
+// L_d(q1:q2, :)', rows q1 .. q2 of d those in c1 .. c2, from position_[d] on.
+void SupernodalLDL::update_columns(int s, int c1, int c2, const std::vector<int>& descendants,
+                                   const std::vector<int>& map, Workspace& w) {
+  const int k1 = super_[s];
   const int nsrow = row_ptr_[s + 1] - row_ptr_[s];
   double* Ls = values_.data() + value_ptr_[s];
-  for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) w.map[rows_[p]] = p - row_ptr_[s];
-  // In increasing order, whatever order the threads listed them in: the sums, and so the
-  // factor, do not depend on the thread count or timing.
-  w.descendants.clear();
-  for (int d = head_[s]; d >= 0; d = next_[d]) w.descendants.push_back(d);
-  std::sort(w.descendants.begin(), w.descendants.end());
-  for (const int d : w.descendants) {
+  for (const int d : descendants) {
     const int ndcol = super_[d + 1] - super_[d];
     const int ndrow = row_ptr_[d + 1] - row_ptr_[d];
     const int* drows = rows_.data() + row_ptr_[d];
-    const int p1 = position_[d];
-    int p2 = p1;
-    while (p2 < ndrow && drows[p2] < k2) ++p2;
-    const int m = ndrow - p1, n = p2 - p1;  // update rows, and columns (those in s)
+    int q1 = position_[d];
+    while (q1 < ndrow && drows[q1] < c1) ++q1;
+    int q2 = q1;
+    while (q2 < ndrow && drows[q2] < c2) ++q2;
+    const int m = ndrow - q1, n = q2 - q1;  // update rows, and columns
+    if (n == 0) continue;
     const double* Ld = values_.data() + value_ptr_[d];
-    // C = L_d(p1:, :) S_d L_d(p1:p2, :)'.
     w.scaled.resize(static_cast<size_t>(n) * ndcol);
     for (int c = 0; c < ndcol; ++c) {
       const double sg = sign_[super_[d] + c];
       for (int i = 0; i < n; ++i)
-        w.scaled[i + static_cast<size_t>(c) * n] = sg * Ld[p1 + i + static_cast<size_t>(c) * ndrow];
+        w.scaled[i + static_cast<size_t>(c) * n] = sg * Ld[q1 + i + static_cast<size_t>(c) * ndrow];
     }
     w.update.resize(static_cast<size_t>(m) * n);
-    dgemm_("N", "T", &m, &n, &ndcol, &kOne, Ld + p1, &ndrow, w.scaled.data(), &n, &kZero,
+    dgemm_("N", "T", &m, &n, &ndcol, &kOne, Ld + q1, &ndrow, w.scaled.data(), &n, &kZero,
            w.update.data(), &m);
     for (int j = 0; j < n; ++j) {
-      double* column = Ls + static_cast<size_t>(drows[p1 + j] - k1) * nsrow;
+      double* column = Ls + static_cast<size_t>(drows[q1 + j] - k1) * nsrow;
       const double* u = w.update.data() + static_cast<size_t>(j) * m;
-      for (int i = j; i < m; ++i) column[w.map[drows[p1 + i]]] -= u[i];
+      for (int i = j; i < m; ++i) column[map[drows[q1 + i]]] -= u[i];
     }
+  }
+}
+
+// Supernode s: the updates of every earlier supernode d with rows in its columns (listed in
+// head_[s]; position_[d] is where d's next rows start), then its own factorisation, then s
+// listed for the supernode its next rows fall in. link(d, target) lists d for target.
+template <class Link>
+void SupernodalLDL::left_looking(int s, Workspace& w, Result& result, const Link& link,
+                                 Workspace* second) {
+  const int k1 = super_[s], k2 = super_[s + 1];
+  const int nsrow = row_ptr_[s + 1] - row_ptr_[s], nscol = k2 - k1;
+  for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) w.map[rows_[p]] = p - row_ptr_[s];
+  // In increasing order, whatever order the threads listed them in.
+  w.descendants.clear();
+  for (int d = head_[s]; d >= 0; d = next_[d]) w.descendants.push_back(d);
+  std::sort(w.descendants.begin(), w.descendants.end());
+  // A top supernode with enough update work splits it by column halves between two threads on
+  // one BLAS thread each (most updates are too small for a parallel BLAS to gain on): the
+  // split depends on the structure only, so the factor does not depend on the thread count.
+  double work = 0;
+  if (second && nscol >= 2)
+    for (const int d : w.descendants) {
+      const int ndrow = row_ptr_[d + 1] - row_ptr_[d];
+      work += static_cast<double>(ndrow - position_[d]) * (super_[d + 1] - super_[d]);
+    }
+  if (work * nscol > kSplitUpdateWork) {
+    const int km = k1 + nscol / 2;
+    set_blas_threads(1);
+    parallel_for(
+        2,
+        [&](std::size_t begin, std::size_t end) {
+          for (std::size_t h = begin; h < end; ++h)
+            update_columns(s, h == 0 ? k1 : km, h == 0 ? km : k2, w.descendants, w.map,
+                           h == 0 ? w : *second);
+        },
+        1);
+    set_blas_threads(thread_count());
+  } else {
+    update_columns(s, k1, k2, w.descendants, w.map, w);
+  }
+  for (const int d : w.descendants) {
+    const int ndrow = row_ptr_[d + 1] - row_ptr_[d];
+    const int* drows = rows_.data() + row_ptr_[d];
+    int p2 = position_[d];
+    while (p2 < ndrow && drows[p2] < k2) ++p2;
     position_[d] = p2;
     if (p2 < ndrow) link(d, supernode_of_[drows[p2]]);
   }
   for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) w.map[rows_[p]] = -1;
   factor_supernode(s, w, result);
-  const int nscol = k2 - k1;
   if (nsrow > nscol) {
     position_[s] = nscol;
     link(s, supernode_of_[rows_[row_ptr_[s] + nscol]]);
@@ -286,10 +330,10 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
   // The top, on one thread with parallel BLAS.
   {
     const ParallelBlas blas;
-    Workspace w;
+    Workspace w, second;
     w.map.assign(n_, -1);
     for (int s = 0; s < nsuper_ && !result.breakdown; ++s)
-      if (in_subtree_[s] < 0) left_looking(s, w, result, link);
+      if (in_subtree_[s] < 0) left_looking(s, w, result, link, &second);
   }
   for (int k = 0; k < n_ && !result.breakdown; ++k)
     if (sign_[k] < 0) ++result.negative_pivots;
@@ -337,8 +381,14 @@ void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
       for (int i = 0; i < later; ++i)
         scaled[i + static_cast<size_t>(c) * later] = sg * at(jb + b + i, jb + c);
     }
-    dgemm_("N", "T", &below, &later, &b, &kMinusOne, &at(jb + b, jb), &ld, scaled.data(), &later,
-           &kOne, &at(jb + b, jb + b), &ld);
+    // By blocks of columns, each from its diagonal down: the whole rectangle would also update
+    // the diagonal block's upper triangle, which is not stored, twice the flops of a square
+    // supernode.
+    for (int c = 0; c < later; c += kTrailing) {
+      const int width = std::min(kTrailing, later - c), rows = below - c;
+      dgemm_("N", "T", &rows, &width, &b, &kMinusOne, &at(jb + b + c, jb), &ld, scaled.data() + c,
+             &later, &kOne, &at(jb + b + c, jb + b + c), &ld);
+    }
   }
 }
 

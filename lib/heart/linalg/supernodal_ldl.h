@@ -48,8 +48,14 @@ class SupernodalLDL {
     std::vector<int> descendants;
   };
   void schedule();
+  // second: a workspace for a second thread, with which a top supernode splits its
+  // descendants' updates by columns (nullptr: one thread).
   template <class Link>
-  void left_looking(int s, Workspace& w, Result& result, const Link& link);
+  void left_looking(int s, Workspace& w, Result& result, const Link& link,
+                    Workspace* second = nullptr);
+  // The updates of s's columns c1 .. c2 by every descendant in w.descendants, through map.
+  void update_columns(int s, int c1, int c2, const std::vector<int>& descendants,
+                      const std::vector<int>& map, Workspace& w);
   void factor_supernode(int s, Workspace& w, Result& result);
 
   int n_ = 0, nsuper_ = 0;
