@@ -171,7 +171,12 @@ struct Coupled {
           rhs -= w[c] * res.r[c] * res.G[c];
           terms.push_back({res.G[c], w[c]});
         }
-        const Eigen::VectorXd dx_free = solver.solve_tangent(rhs, terms, rep);
+        // CG on an old factor stops once its residual, which the step leaves in the forces,
+        // is a tenth of the force tolerance: a tighter solve only polishes what the
+        // tolerance accepts anyway (the static solver's lower bound on its forcing term).
+        const double cg_tolerance =
+            std::clamp(0.1 * force_tolerance / rhs.norm(), solver.options().cg_tolerance, 0.1);
+        const Eigen::VectorXd dx_free = solver.solve_tangent(rhs, terms, rep, cg_tolerance);
         const Eigen::VectorXd dx = mech.matrix().extend(dx_free);
         double dP[2];
         for (int c = 0; c < nv; ++c) dP[c] = w[c] * (-res.r[c] - res.G[c].dot(dx_free));

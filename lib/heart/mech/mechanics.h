@@ -169,6 +169,7 @@ class Mechanics {
 class StaticSolver {
  public:
   StaticSolver(Mechanics& problem, NewtonOptions options) : problem_(problem), options_(options) {}
+  const NewtonOptions& options() const { return options_; }
 
   // Newton at a fixed load factor from x, which it moves in place (pass a copy to keep the
   // start when the report says it did not converge).
