@@ -3,6 +3,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 
@@ -103,6 +105,34 @@ TEST_F(HeartMesh, SameImageSameMesh) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"mesh.vtu", "surfaces.vtp", "rings.vtp"})
     EXPECT_EQ(test::read_text(d / f), test::read_text(m_->dir / f)) << f;
+}
+
+// Nodes along a space-filling curve, cells by their nodes: a cell's nodes lie close in the
+// numbering, and so do consecutive cells' (CGAL's own order put them a median half the mesh
+// apart, which made assembly miss the cache on every node).
+TEST_F(HeartMesh, NumberedForMemoryLocality) {
+  const TetMesh mesh = io::read_tet_mesh(m_->dir / "mesh.vtu");
+  const auto nodes = static_cast<double>(mesh.points.cols());
+  std::vector<int> span, jump;
+  int previous = 0;
+  for (const auto& t : mesh.tets) {
+    const auto [lo, hi] = std::minmax_element(t.begin(), t.end());
+    span.push_back(*hi - *lo);
+    jump.push_back(std::abs(*lo - previous));
+    previous = *lo;
+  }
+  auto median = [](std::vector<int> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  EXPECT_LT(median(span), 0.02 * nodes);
+  EXPECT_LE(median(jump), 1);
+  for (std::size_t c = 1; c < mesh.tets.size(); ++c) {
+    auto a = mesh.tets[c - 1], b = mesh.tets[c];
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    ASSERT_LE(a, b) << "cell " << c;
+  }
 }
 
 TEST_F(HeartMesh, ObliqueAnisotropicNiftiImage) {
