@@ -7,21 +7,11 @@
 # beat's physiology (EF, peak pressures, stroke volumes, LV power) and its energy imbalance (in %
 # of the active work: backward Euler's own dissipation), so that its convergence
 # under refinement shows. Usage: bench/beat.sh [TARGET...]   (build first)
-set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-bin="$root/build/tools"
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-"$bin/heart-phantom" -q -o "$work/phantom.mha"
+source "$(dirname "$0")/common.sh"
 printf 'region,t_ms\nlv,0\nrv,0\n' > "$work/onsets.csv"
 printf '%6s %7s %7s %6s %6s %6s %9s %7s %7s | %6s %6s %7s %7s %7s %7s %6s %5s\n' tets wall_s peak_MB \
   newton factor cg max_res_N assem_s solve_s EF_LV EF_RV P_LV_kPa P_RV_kPa SV_LV SV_RV W_LV imb_%
-targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(20000 40000 80000)
-for target in "${targets[@]}"; do
-  "$bin/heart-mesh" -q "$work/phantom.mha" --target-cells "$target" -o "$work/mesh.vtu" \
-    --surfaces "$work/surfaces.vtp" --rings "$work/rings.vtp"
-  "$bin/heart-fibres" -q "$work/mesh.vtu" --surfaces "$work/surfaces.vtp" -o "$work/fibred.vtu"
+beat() {
   "$bin/heart-activate" -q "$work/fibred.vtu" --onsets "$work/onsets.csv" \
     --surfaces "$work/surfaces.vtp" --anisotropy 0.3 --period 0.93 -o "$work/activated.vtu"
   /usr/bin/time -f "%e %M" -o "$work/time" "$bin/heart-simulate" -q --mesh "$work/activated.vtu" \
@@ -35,4 +25,5 @@ for target in "${targets[@]}"; do
     "$(g peak_P_LV_kPa)" "$(g peak_P_RV_kPa)" "$(awk "BEGIN{print $(g EDV_LV_mL)-$(g ESV_LV_mL)}")" \
     "$(awk "BEGIN{print $(g EDV_RV_mL)-$(g ESV_RV_mL)}")" "$(g power_LV_W)" \
     "$(awk "BEGIN{x=$(g energy_imbalance_J)/$(g energy_active_work_J); print 100*(x<0?-x:x)}")"
-done
+}
+for_phantom_meshes --fibres beat "$@"

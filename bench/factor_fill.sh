@@ -5,15 +5,6 @@
 # factorisation. FACTOR_TIME=1 also times one numeric factorisation of the nodal-pressure
 # tangent against the mixed element's saddle-point matrix (UMFPACK LU, CHOLMOD LDL').
 # Usage: [FACTOR_TIME=1] bench/factor_fill.sh [TARGET...]   (build first)
-set -euo pipefail
-root=$(cd "$(dirname "$0")/.." && pwd)
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-"$root/build/tools/heart-phantom" -q -o "$work/phantom.mha"
-targets=("$@")
-[ ${#targets[@]} -eq 0 ] && targets=(20000 40000 80000)
-for target in "${targets[@]}"; do
-  "$root/build/tools/heart-mesh" -q "$work/phantom.mha" --target-cells "$target" \
-    -o "$work/mesh.vtu" --surfaces "$work/surfaces.vtp"
-  "$root/build/bench/factor_fill" "$work/mesh.vtu" ${FACTOR_TIME:+--time}
-done
+source "$(dirname "$0")/common.sh"
+fill() { "$root/build/bench/factor_fill" "$work/mesh.vtu" ${FACTOR_TIME:+--time}; }
+for_phantom_meshes fill "$@"

@@ -53,7 +53,8 @@ class SupernodalLDL {
   template <class Link>
   void left_looking(int s, Workspace& w, Result& result, const Link& link,
                     Workspace* second = nullptr);
-  // The updates of s's columns c1 .. c2 by every descendant in w.descendants, through map.
+  // The updates of s's columns c1 .. c2 by each of `descendants`, placed through `map` (row ->
+  // place in s); w holds only the buffers.
   void update_columns(int s, int c1, int c2, const std::vector<int>& descendants,
                       const std::vector<int>& map, Workspace& w);
   void factor_supernode(int s, Workspace& w, Result& result);

@@ -39,6 +39,37 @@ using Tr = CGAL::Mesh_triangulation_3<Domain, CGAL::Default, CGAL::Sequential_ta
 using C3t3 = CGAL::Mesh_complex_3_in_triangulation_3<Tr>;
 using Criteria = CGAL::Mesh_criteria_3<Tr>;
 
+// The triangulation's order is spatially random: a cell's nodes lay thousands of numbers
+// apart, and every stage that gathers or scatters per cell (assembly above all) missed the
+// cache on each node. Numbers the nodes along a Hilbert curve (CGAL's, median policy:
+// deterministic) and the cells by their sorted nodes, so that neighbours are near in memory.
+void number_for_locality(std::vector<Eigen::Vector3d>& pts, std::vector<Tetrahedron>& tets) {
+  std::vector<K::Point_3> p;
+  p.reserve(pts.size());
+  for (const auto& q : pts) p.emplace_back(q.x(), q.y(), q.z());
+  std::vector<std::size_t> order(pts.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  using Traits =
+      CGAL::Spatial_sort_traits_adapter_3<K, CGAL::Pointer_property_map<K::Point_3>::type>;
+  CGAL::hilbert_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(p)));
+  std::vector<int> renumbered(pts.size());
+  std::vector<Eigen::Vector3d> sorted(pts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    renumbered[order[i]] = static_cast<int>(i);
+    sorted[i] = pts[order[i]];
+  }
+  pts.swap(sorted);
+  // Each cell with its sorted nodes as the key (no two cells share all four).
+  std::vector<std::pair<Tetrahedron, Tetrahedron>> keyed(tets.size());
+  for (std::size_t c = 0; c < tets.size(); ++c) {
+    for (int k = 0; k < 4; ++k) keyed[c].second[k] = renumbered[tets[c][k]];
+    keyed[c].first = keyed[c].second;
+    std::sort(keyed[c].first.begin(), keyed[c].first.end());
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t c = 0; c < tets.size(); ++c) tets[c] = keyed[c].second;
+}
+
 }  // namespace
 
 LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteria& c) {
@@ -132,33 +163,7 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
     out.mesh.tets.push_back(t);
   }
   if (out.mesh.tets.empty()) fail_input("the mesh has no myocardial tetrahedra (label {})", myo);
-  // The triangulation's order is spatially random: a cell's nodes lay thousands of numbers
-  // apart, and every stage that gathers or scatters per cell (assembly above all) missed the
-  // cache on each node. Number the nodes along a Hilbert curve (CGAL's, median policy:
-  // deterministic) and the cells by their nodes, so that neighbours are near in memory.
-  {
-    std::vector<K::Point_3> p;
-    p.reserve(pts.size());
-    for (const auto& q : pts) p.emplace_back(q.x(), q.y(), q.z());
-    std::vector<std::size_t> order(pts.size());
-    std::iota(order.begin(), order.end(), std::size_t{0});
-    using Traits =
-        CGAL::Spatial_sort_traits_adapter_3<K, CGAL::Pointer_property_map<K::Point_3>::type>;
-    CGAL::hilbert_sort(order.begin(), order.end(), Traits(CGAL::make_property_map(p)));
-    std::vector<int> renumbered(pts.size());
-    for (std::size_t i = 0; i < order.size(); ++i) renumbered[order[i]] = static_cast<int>(i);
-    std::vector<Eigen::Vector3d> sorted(pts.size());
-    for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = pts[order[i]];
-    pts.swap(sorted);
-    for (auto& t : out.mesh.tets)
-      for (int& a : t) a = renumbered[a];
-    auto key = [](Tetrahedron t) {
-      std::sort(t.begin(), t.end());
-      return t;
-    };
-    std::sort(out.mesh.tets.begin(), out.mesh.tets.end(),
-              [&](const Tetrahedron& a, const Tetrahedron& b) { return key(a) < key(b); });
-  }
+  number_for_locality(pts, out.mesh.tets);
   out.mesh.points.resize(3, static_cast<Eigen::Index>(pts.size()));
   for (std::size_t i = 0; i < pts.size(); ++i) out.mesh.points.col(i) = pts[i];
   orient_positively(out.mesh.points, out.mesh.tets);
