@@ -84,6 +84,11 @@ TEST(StaticProblem, LandProblem2CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("endo_apex_z_mm").back(), -25.634, 0.002);
   EXPECT_NEAR(r.path.numbers("epi_apex_z_mm").back(), -28.012, 0.002);
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
+  // The indefinite tangents' shift search: no factorisation of a tangent CG has shown to be
+  // indefinite, and each Newton iteration's search starts from the shift it settled on in the
+  // last load step (37 factorisations, 7 of them shifted; 40 before, the same apexes).
+  EXPECT_LE(r.solver.factorisations, 37);
+  EXPECT_GT(r.solver.shifted_factorisations, 0);
 }
 
 TEST(StaticProblem, MixedPressureForcingAndFactorisationKeepTheSolution) {

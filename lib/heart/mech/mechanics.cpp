@@ -314,7 +314,12 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   const BlockMatrix& K = problem_.matrix();
   // CG on (K + shift I + low rank) dx = rhs, preconditioned by the last factor (the low-rank
   // terms by Woodbury on it), from dx = 0; false if it does not reach the tolerance in
-  // `iterations` or meets negative curvature.
+  // `iterations` or meets negative curvature. Negative curvature of K itself (p' K p < 0,
+  // which p' (K + low rank) p < 0 proves when no low-rank weight is negative) sets
+  // `indefinite`: K's own factorisation cannot be positive definite.
+  bool indefinite = false;
+  const bool low_rank_positive =
+      std::all_of(low_rank.begin(), low_rank.end(), [](const LowRankTerm& t) { return t.w >= 0; });
   auto cg = [&](double tol, int iterations, double shift, Eigen::VectorXd& x) {
     const LowRankSolve pre([&](const Eigen::VectorXd& b) { return factor_solve(b); }, low_rank);
     auto precondition = [&](const Eigen::VectorXd& r) {
@@ -331,7 +336,10 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       Eigen::VectorXd Ap = K.multiply(p) + shift * p;
       pre.apply(p, Ap);
       const double pAp = p.dot(Ap);
-      if (!(pAp > 0)) return false;
+      if (!(pAp > 0)) {
+        indefinite = shift == 0 && low_rank_positive;
+        return false;
+      }
       const double a = rz / pAp;
       x += a * p;
       r -= a * Ap;
@@ -376,7 +384,8 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
     return true;
   };
   if (problem_.symmetric()) {
-    bool positive = factorise(K, 0);
+    // Proven indefinite: straight to the shifts (a factorisation saved).
+    bool positive = !indefinite && factorise(K, 0);
     if (positive && !solve_fresh(0)) {
       ++report.factorisations;
       positive = factorise(K, 0, false) && solve_fresh(0);
@@ -388,13 +397,25 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       // Not positive definite (the cavity pressure's -p d2V/dx2 can outweigh a soft wall far
       // from equilibrium): the shifted tangent K + tau I (Levenberg-Marquardt) still gives a
       // descent direction for the energy, where LU would give a saddle's Newton step. tau
-      // starts from a tenth of the last one that worked.
+      // starts from a tenth of the last one that worked; in a load or time step's Newton
+      // iteration k, from the shift that iteration k of the last such search settled on: a
+      // step's first iterations, from its predictor, need much larger shifts than its last
+      // (problem 2: about 200 and 20 N/m at resolution 3), and consecutive steps alike.
       const double d = K.diagonal().cwiseAbs().maxCoeff();
-      for (double tau = std::max(1e-8 * d, 0.1 * shift_); tau < d && !done; tau *= 10) {
+      const bool at_iteration = iteration_ >= 0;
+      if (at_iteration && iteration_shift_.size() <= std::size_t(iteration_))
+        iteration_shift_.resize(iteration_ + 1, 0.0);
+      const double first = at_iteration && iteration_shift_[iteration_] > 0
+                               ? iteration_shift_[iteration_]
+                               : 0.1 * shift_;
+      for (double tau = std::max(1e-8 * d, first); tau < d && !done; tau *= 10) {
         ++report.factorisations;
+        spdlog::debug("iteration {}: indefinite tangent{}, factorising with shift {:.3g} N/m",
+                      iteration_, indefinite ? " (negative curvature in CG)" : "", tau);
         if (factorise(K, tau) && solve_fresh(tau)) {
           done = true;
           shift_ = tau;
+          if (at_iteration) iteration_shift_[iteration_] = tau;
           ++report.shifted_factorisations;
         }
       }
@@ -485,7 +506,9 @@ NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max)
     // Round-off is no target to aim at loosely: a step must land below it.
     const double eta =
         forcing(report.residuals, std::max(options_.residual_tolerance * r0, floor), forcing_max);
+    iteration_ = it;
     const Eigen::VectorXd dx = K.extend(linear_solve(-R, report, eta));
+    iteration_ = -1;
     const Eigen::VectorXd dx_free = K.restrict(dx);
     // s(alpha) = dx . R(x + alpha dx), the energy's slope along dx for conservative problems;
     // s(0) < 0 for a descent direction.

@@ -231,6 +231,10 @@ class StaticSolver {
   SolverTotals totals_;
   bool reusable_factor_ = false;
   double shift_ = 0;
+  // The Newton iteration a static or dynamic step is at (for solve_tangent), and per iteration
+  // the shift the last search at that iteration settled on (0: none needed or none yet).
+  int iteration_ = -1;
+  std::vector<double> iteration_shift_;
   double forcing_ = 0;  // the last forcing term
   double load_scale_ = -1;
 };
