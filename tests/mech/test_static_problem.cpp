@@ -86,8 +86,9 @@ TEST(StaticProblem, LandProblem2CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
   // The indefinite tangents' shift search: no factorisation of a tangent CG has shown to be
   // indefinite, and each Newton iteration's search starts from the shift it settled on in the
-  // last load step (37 factorisations, 7 of them shifted; 40 before, the same apexes).
-  EXPECT_LE(r.solver.factorisations, 37);
+  // last load step, or from CG's bound (32 factorisations, 7 of them shifted; 40 before, the
+  // same apexes).
+  EXPECT_LE(r.solver.factorisations, 32);
   EXPECT_GT(r.solver.shifted_factorisations, 0);
 }
 

@@ -316,8 +316,10 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   // terms by Woodbury on it), from dx = 0; false if it does not reach the tolerance in
   // `iterations` or meets negative curvature. Negative curvature of K itself (p' K p < 0,
   // which p' (K + low rank) p < 0 proves when no low-rank weight is negative) sets
-  // `indefinite`: K's own factorisation cannot be positive definite.
+  // `indefinite`: K's own factorisation cannot be positive definite, nor K + tau I unless
+  // tau > -p' K p / p' p (`least_shift`).
   bool indefinite = false;
+  double least_shift = 0;
   const bool low_rank_positive =
       std::all_of(low_rank.begin(), low_rank.end(), [](const LowRankTerm& t) { return t.w >= 0; });
   auto cg = [&](double tol, int iterations, double shift, Eigen::VectorXd& x) {
@@ -338,6 +340,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       const double pAp = p.dot(Ap);
       if (!(pAp > 0)) {
         indefinite = shift == 0 && low_rank_positive;
+        if (indefinite) least_shift = -pAp / p.squaredNorm();
         return false;
       }
       const double a = rz / pAp;
@@ -396,18 +399,18 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
     } else {
       // Not positive definite (the cavity pressure's -p d2V/dx2 can outweigh a soft wall far
       // from equilibrium): the shifted tangent K + tau I (Levenberg-Marquardt) still gives a
-      // descent direction for the energy, where LU would give a saddle's Newton step. tau
-      // starts from a tenth of the last one that worked; in a load or time step's Newton
-      // iteration k, from the shift that iteration k of the last such search settled on: a
-      // step's first iterations, from its predictor, need much larger shifts than its last
-      // (problem 2: about 200 and 20 N/m at resolution 3), and consecutive steps alike.
+      // descent direction for the energy, where LU would give a saddle's Newton step. In a
+      // load step's Newton iteration k, tau starts from the shift that iteration k of the last
+      // such search settled on: a step's first iterations, from its predictor, need much
+      // larger shifts than its last (problem 2: about 200 and 20 N/m), and consecutive steps
+      // alike. Else from a tenth of the last shift that worked, and at least CG's bound.
       const double d = K.diagonal().cwiseAbs().maxCoeff();
       const bool at_iteration = iteration_ >= 0;
       if (at_iteration && iteration_shift_.size() <= std::size_t(iteration_))
         iteration_shift_.resize(iteration_ + 1, 0.0);
       const double first = at_iteration && iteration_shift_[iteration_] > 0
                                ? iteration_shift_[iteration_]
-                               : 0.1 * shift_;
+                               : std::max(0.1 * shift_, least_shift);
       for (double tau = std::max(1e-8 * d, first); tau < d && !done; tau *= 10) {
         ++report.factorisations;
         spdlog::debug("iteration {}: indefinite tangent{}, factorising with shift {:.3g} N/m",
