@@ -137,7 +137,10 @@ struct SupernodalLDLSolver {
   void factorize(const Eigen::SparseMatrix<double>& M) {
     if (ldl.factorize(M).breakdown) throw std::runtime_error("LDL' broke down");
   }
-  Eigen::VectorXd solve(const Eigen::VectorXd& b) const { return ldl.solve(b); }
+  bool single = false;  // the single-precision solve that preconditions CG
+  Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
+    return single ? ldl.solve_single(b) : ldl.solve(b);
+  }
 };
 
 #ifdef HEART_HAVE_MUMPS
@@ -229,6 +232,10 @@ int main(int argc, char** argv) {
       SupernodalLDLSolver own;
       time_factorisation("mixed_u_p heartcal LDL'", own, Mc, 3);
       std::printf("%-28s %8.3f s\n", "  its solve", solve_seconds(own, Mc.rows()));
+      own.single = true;
+      const Eigen::VectorXd b = Eigen::VectorXd::Ones(Mc.rows());
+      std::printf("%-28s %8.3f s   residual %.1e\n", "  in single precision",
+                  solve_seconds(own, Mc.rows()), (Mc * own.solve(b) - b).norm() / b.norm());
 #ifdef HEART_HAVE_MUMPS
       time_mumps("mixed_u_p MUMPS LDL'", M);
 #else

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <random>
 
+#include "heart/core/error.h"
 #include "heart/linalg/supernodal_ldl.h"
 
 using namespace heart;
@@ -95,6 +96,24 @@ TEST(SupernodalLDL, SolvesTheSaddlePointAndCountsItsInertia) {
   Eigen::SparseMatrix<double> K = sp.condensed;
   K.makeCompressed();
   EXPECT_EQ(condensed.factorize(K).negative_pivots, 0);
+}
+
+// The single-precision solve (a preconditioner) is the double one to single precision's
+// accuracy on a well-conditioned matrix, and a few steps of iterative refinement on it recover
+// the double-precision solution; without a factor it refuses.
+TEST(SupernodalLDL, SinglePrecisionSolvePreconditions) {
+  const SaddlePoint sp = saddle_point(12, 0.1);
+  SupernodalLDL ldl;
+  EXPECT_THROW(ldl.solve_single(Eigen::VectorXd::Ones(sp.M.rows())), RuntimeError);
+  ASSERT_FALSE(ldl.factorize(sp.M).breakdown);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
+  const Eigen::VectorXd b = sp.M * x;
+  Eigen::VectorXd y = ldl.solve_single(b);
+  const double first = (y - x).norm() / x.norm();
+  EXPECT_GT(first, 1e-12);  // it is single precision
+  EXPECT_LT(first, 1e-4);
+  for (int k = 0; k < 4; ++k) y += ldl.solve_single(b - sp.M * y);
+  EXPECT_LT((y - x).norm(), 1e-11 * x.norm());
 }
 
 // The subtrees run on threads: factorising again gives the same bits.

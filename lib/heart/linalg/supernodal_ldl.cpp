@@ -337,6 +337,8 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
   }
   for (int k = 0; k < n_ && !result.breakdown; ++k)
     if (sign_[k] < 0) ++result.negative_pivots;
+  single_.clear();
+  if (!result.breakdown) single_.assign(values_.begin(), values_.end());
   return result;
 }
 
@@ -396,21 +398,52 @@ void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
 // updates of its own rows go in place, those of the top's rows into its group's accumulator,
 // added after in group order; backward: the top first, then the subtrees. The sums are grouped
 // the same way whatever the thread count, so the solution does not depend on it.
+namespace {
+
+// The BLAS 2 kernels of the solves, by precision.
+void trsv(const char* trans, int n, const double* L, int ld, double* x) {
+  dtrsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
+}
+void trsv(const char* trans, int n, const float* L, int ld, float* x) {
+  strsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
+}
+// y = alpha op(A) x + beta y
+void gemv(const char* trans, int m, int n, double alpha, const double* A, int ld, const double* x,
+          double beta, double* y) {
+  dgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
+}
+void gemv(const char* trans, int m, int n, float alpha, const float* A, int ld, const float* x,
+          float beta, float* y) {
+  sgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
+}
+
+}  // namespace
+
 Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
+  return solve_with(values_, b);
+}
+
+Eigen::VectorXd SupernodalLDL::solve_single(const Eigen::VectorXd& b) const {
+  if (single_.empty()) fail_runtime("SupernodalLDL: no factor to solve with");
+  return solve_with(single_, b);
+}
+
+template <class T>
+Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
+                                          const Eigen::VectorXd& b) const {
   if (b.size() != n_) fail_runtime("SupernodalLDL: a right-hand side of the wrong size");
-  Eigen::VectorXd y(n_);
-  for (int k = 0; k < n_; ++k) y[k] = b[perm_[k]];
+  std::vector<T> y(n_);
+  for (int k = 0; k < n_; ++k) y[k] = static_cast<T>(b[perm_[k]]);
   const int groups = static_cast<int>(subtrees_.size());
-  std::vector<std::vector<double>> outside(groups);
-  auto forward = [&](int s, std::vector<double>& t, double* elsewhere, int group) {
+  std::vector<std::vector<T>> outside(groups);
+  auto forward = [&](int s, std::vector<T>& t, T* elsewhere, int group) {
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
     const int ld = row_ptr_[s + 1] - row_ptr_[s], below = ld - nscol;
-    const double* L = values_.data() + value_ptr_[s];
-    dtrsv_("L", "N", "N", &nscol, L, &ld, y.data() + k1, &kIncrement);
+    const T* L = values.data() + value_ptr_[s];
+    trsv("N", nscol, L, ld, y.data() + k1);
     if (below == 0) return;
-    t.assign(below, 0.0);
-    dgemv_("N", &below, &nscol, &kOne, L + nscol, &ld, y.data() + k1, &kIncrement, &kZero, t.data(),
-           &kIncrement);
+    t.assign(below, T(0));
+    gemv("N", below, nscol, T(1), L + nscol, ld, y.data() + k1, T(0), t.data());
     const int* r = rows_.data() + row_ptr_[s] + nscol;
     for (int i = 0; i < below; ++i) {
       if (elsewhere && in_subtree_[supernode_of_[r[i]]] != group)
@@ -419,46 +452,45 @@ Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
         y[r[i]] -= t[i];
     }
   };
-  auto backward = [&](int s, std::vector<double>& t) {
+  auto backward = [&](int s, std::vector<T>& t) {
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
     const int ld = row_ptr_[s + 1] - row_ptr_[s], below = ld - nscol;
-    const double* L = values_.data() + value_ptr_[s];
+    const T* L = values.data() + value_ptr_[s];
     if (below > 0) {
       const int* r = rows_.data() + row_ptr_[s] + nscol;
       t.resize(below);
       for (int i = 0; i < below; ++i) t[i] = y[r[i]];
-      dgemv_("T", &below, &nscol, &kMinusOne, L + nscol, &ld, t.data(), &kIncrement, &kOne,
-             y.data() + k1, &kIncrement);
+      gemv("T", below, nscol, T(-1), L + nscol, ld, t.data(), T(1), y.data() + k1);
     }
-    dtrsv_("L", "T", "N", &nscol, L, &ld, y.data() + k1, &kIncrement);
+    trsv("T", nscol, L, ld, y.data() + k1);
   };
   // L y = P b.
   parallel_for(
       groups,
       [&](std::size_t begin, std::size_t end) {
-        std::vector<double> t;
+        std::vector<T> t;
         for (std::size_t g = begin; g < end; ++g) {
-          outside[g].assign(n_, 0.0);
+          outside[g].assign(n_, T(0));
           for (const auto& [lo, hi] : subtrees_[g])
             for (int s = lo; s <= hi; ++s) forward(s, t, outside[g].data(), static_cast<int>(g));
         }
       },
       1);
-  std::vector<double> t;
+  std::vector<T> t;
   for (int s = 0; s < nsuper_; ++s)
     if (in_subtree_[s] < 0) {
       for (int k = super_[s]; k < super_[s + 1]; ++k)
         for (int g = 0; g < groups; ++g) y[k] -= outside[g][k];
       forward(s, t, nullptr, -1);
     }
-  for (int k = 0; k < n_; ++k) y[k] *= sign_[k];
+  for (int k = 0; k < n_; ++k) y[k] *= static_cast<T>(sign_[k]);
   // L' x = S y.
   for (int s = nsuper_ - 1; s >= 0; --s)
     if (in_subtree_[s] < 0) backward(s, t);
   parallel_for(
       groups,
       [&](std::size_t begin, std::size_t end) {
-        std::vector<double> t;
+        std::vector<T> t;
         for (std::size_t g = begin; g < end; ++g)
           for (auto it = subtrees_[g].rbegin(); it != subtrees_[g].rend(); ++it)
             for (int s = it->second; s >= it->first; --s) backward(s, t);

@@ -37,6 +37,11 @@ class SupernodalLDL {
   // (a matrix of another size or count of nonzeros is analysed afresh).
   Result factorize(const Eigen::SparseMatrix<double>& M, double shift = 0, int shifted = 0);
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
+  // The solve with a copy of the factor rounded to single precision, in single precision: for
+  // preconditioning (CG makes up the accuracy). The triangular solves are memory bound, and
+  // this reads half the bytes; the rounding costs CG about 10% more iterations (problem 2,
+  // the beat). The factor and its inertia are the double-precision factorisation's.
+  Eigen::VectorXd solve_single(const Eigen::VectorXd& b) const;
 
   double factor_nonzeros() const { return lnz_; }  // of L, as CHOLMOD counts them
   double factor_flops() const { return flops_; }
@@ -58,6 +63,8 @@ class SupernodalLDL {
   void update_columns(int s, int c1, int c2, const std::vector<int>& descendants,
                       const std::vector<int>& map, Workspace& w);
   void factor_supernode(int s, Workspace& w, Result& result);
+  template <class T>
+  Eigen::VectorXd solve_with(const std::vector<T>& values, const Eigen::VectorXd& b) const;
 
   int n_ = 0, nsuper_ = 0;
   std::vector<int> perm_;     // row k of P M P' is row perm_[k] of M
@@ -76,6 +83,7 @@ class SupernodalLDL {
                                    // triangle
   std::vector<long> diagonal_;     // per unknown of M: the place of its diagonal in values_
   std::vector<double> values_;
+  std::vector<float> single_;  // values_ rounded, after a factorisation without breakdown
   std::vector<double> sign_;   // per column of L
   std::vector<double> scale_;  // per column: |diagonal of M|, for the breakdown test
   long value_count_ = 0;

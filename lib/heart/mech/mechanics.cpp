@@ -303,7 +303,9 @@ Eigen::VectorXd StaticSolver::factor_solve(const Eigen::VectorXd& b) const {
   if (factor_ != Factor::saddle_point) return cholesky_.solve(b);
   Eigen::VectorXd e = Eigen::VectorXd::Zero(ldl_.size());
   e.head(b.size()) = b;
-  return ldl_.solve(e).head(b.size());
+  // In single precision: factor_solve only preconditions CG (on an old factor, or refining a
+  // fresh one), which makes up the accuracy.
+  return ldl_.solve_single(e).head(b.size());
 }
 
 Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
