@@ -230,27 +230,28 @@ NewtonReport StaticSolver::dynamic_step(Points& x, const Inertia& inertia) {
 namespace {
 
 // Solves (A + U W U') x = b from a solver of A by the Sherman-Morrison-Woodbury formula:
-// x = y - Z (W^-1 + U' Z)^-1 U' y with y = A^-1 b, Z = A^-1 U (m extra solves, done once).
+// x = y - Z (W^-1 + U' Z)^-1 U' y with y = A^-1 b, Z = A^-1 U (m extra solves, in the basis).
+// The basis may hold an earlier U (and its Z) than the terms: then correct() inverts
+// A + U_b W U_b', still symmetric positive definite for W >= 0, a preconditioner for the
+// terms' A + U W U' (apply()).
 class LowRankSolve {
  public:
-  template <class Solve>
-  LowRankSolve(const Solve& solve, const std::vector<LowRankTerm>& terms) : terms_(terms) {
+  LowRankSolve(const LowRankBasis& basis, const std::vector<LowRankTerm>& terms)
+      : basis_(basis), terms_(terms) {
     const int m = static_cast<int>(terms.size());
     if (m == 0) return;
-    Z_.resize(terms[0].u.size(), m);
-    for (int i = 0; i < m; ++i) Z_.col(i) = solve(terms[i].u);
     Eigen::MatrixXd cap(m, m);
     for (int i = 0; i < m; ++i)
       for (int j = 0; j < m; ++j)
-        cap(i, j) = terms[i].u.dot(Z_.col(j)) + (i == j ? 1 / terms[i].w : 0);
+        cap(i, j) = basis.u[i].dot(basis.Z.col(j)) + (i == j ? 1 / terms[i].w : 0);
     cap_ = cap.partialPivLu();
   }
   // y = A^-1 b in, (A + U W U')^-1 b out.
   void correct(Eigen::VectorXd& y) const {
     if (terms_.empty()) return;
     Eigen::VectorXd uy(terms_.size());
-    for (std::size_t i = 0; i < terms_.size(); ++i) uy[i] = terms_[i].u.dot(y);
-    y -= Z_ * cap_.solve(uy);
+    for (std::size_t i = 0; i < terms_.size(); ++i) uy[i] = basis_.u[i].dot(y);
+    y -= basis_.Z * cap_.solve(uy);
   }
   // (A + U W U') p from A p.
   void apply(const Eigen::VectorXd& p, Eigen::VectorXd& Ap) const {
@@ -258,10 +259,21 @@ class LowRankSolve {
   }
 
  private:
+  const LowRankBasis& basis_;
   const std::vector<LowRankTerm>& terms_;
-  Eigen::MatrixXd Z_;
   Eigen::PartialPivLU<Eigen::MatrixXd> cap_;
 };
+
+// The terms' U and A^-1 U by `solve`.
+template <class Solve>
+void make_basis(const Solve& solve, const std::vector<LowRankTerm>& terms, LowRankBasis& basis) {
+  basis.u.clear();
+  basis.Z.resize(terms.empty() ? 0 : terms[0].u.size(), static_cast<Eigen::Index>(terms.size()));
+  for (std::size_t i = 0; i < terms.size(); ++i) {
+    basis.u.push_back(terms[i].u);
+    basis.Z.col(static_cast<Eigen::Index>(i)) = solve(terms[i].u);
+  }
+}
 
 }  // namespace
 
@@ -286,6 +298,7 @@ std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
 }
 
 bool StaticSolver::factorise(const BlockMatrix& K, double shift, bool saddle_point) {
+  ++factorisation_count_;
   if (saddle_point && options_.saddle_point && K.has_patch_terms()) {
     const auto& M = K.saddle_point();
     const auto r = ldl_.factorize(M, shift, K.free_dofs());
@@ -325,7 +338,17 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   const bool low_rank_positive =
       std::all_of(low_rank.begin(), low_rank.end(), [](const LowRankTerm& t) { return t.w >= 0; });
   auto cg = [&](double tol, int iterations, double shift, Eigen::VectorXd& x) {
-    const LowRankSolve pre([&](const Eigen::VectorXd& b) { return factor_solve(b); }, low_rank);
+    // The factor's low-rank basis, kept while the factor is and the terms' vectors move less
+    // than a tenth (the beat's cavity gradients from one Newton iteration to the next): two
+    // triangular solves saved per call.
+    bool current = basis_factor_ == factorisation_count_ && basis_.u.size() == low_rank.size();
+    for (std::size_t i = 0; current && i < low_rank.size(); ++i)
+      current = (low_rank[i].u - basis_.u[i]).norm() <= 0.1 * low_rank[i].u.norm();
+    if (!current) {
+      make_basis([&](const Eigen::VectorXd& b) { return factor_solve(b); }, low_rank, basis_);
+      basis_factor_ = factorisation_count_;
+    }
+    const LowRankSolve pre(basis_, low_rank);
     auto precondition = [&](const Eigen::VectorXd& r) {
       Eigen::VectorXd z = factor_solve(r);
       pre.correct(z);
@@ -375,7 +398,9 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   // and one or two CG iterations take that to options_.cg_tolerance. If they do not, the
   // condensed tangent's Cholesky takes over.
   auto solve_with = [&](const auto& solver) {
-    const LowRankSolve lr([&](const Eigen::VectorXd& b) { return solver.solve(b); }, low_rank);
+    LowRankBasis basis;
+    make_basis([&](const Eigen::VectorXd& b) { return solver.solve(b); }, low_rank, basis);
+    const LowRankSolve lr(basis, low_rank);
     dx = solver.solve(rhs);
     lr.correct(dx);
   };

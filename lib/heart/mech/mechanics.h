@@ -48,6 +48,11 @@ struct LowRankTerm {
   Eigen::VectorXd u;
   double w = 0;
 };
+// A factor's low-rank basis for the Woodbury correction: vectors U and Z = A^-1 U.
+struct LowRankBasis {
+  std::vector<Eigen::VectorXd> u;
+  Eigen::MatrixXd Z;
+};
 
 struct FaceLoad {
   std::vector<Triangle> triangles;  // outward normals
@@ -230,6 +235,9 @@ class StaticSolver {
   SparseLU lu_;
   SolverTotals totals_;
   bool reusable_factor_ = false;
+  // The last factor's low-rank basis and the factorisation it belongs to.
+  LowRankBasis basis_;
+  long factorisation_count_ = 0, basis_factor_ = -1;
   double shift_ = 0;
   // The Newton iteration a static or dynamic step is at (for solve_tangent), and per iteration
   // the shift the last search at that iteration settled on (0: none needed or none yet).
