@@ -394,10 +394,6 @@ void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
   }
 }
 
-// The subtrees' supernodes by group on threads, the top's alone. Forward: a subtree's
-// updates of its own rows go in place, those of the top's rows into its group's accumulator,
-// added after in group order; backward: the top first, then the subtrees. The sums are grouped
-// the same way whatever the thread count, so the solution does not depend on it.
 namespace {
 
 // The BLAS 2 kernels of the solves, by precision.
@@ -428,6 +424,10 @@ Eigen::VectorXd SupernodalLDL::solve_single(const Eigen::VectorXd& b) const {
   return solve_with(single_, b);
 }
 
+// The subtrees' supernodes by group on threads, the top's alone. Forward: a subtree's
+// updates of its own rows go in place, those of the top's rows into its group's accumulator,
+// added after in group order; backward: the top first, then the subtrees. The sums are grouped
+// the same way whatever the thread count, so the solution does not depend on it.
 template <class T>
 Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
                                           const Eigen::VectorXd& b) const {

@@ -39,8 +39,8 @@ class SupernodalLDL {
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
   // The solve with a copy of the factor rounded to single precision, in single precision: for
   // preconditioning (CG makes up the accuracy). The triangular solves are memory bound, and
-  // this reads half the bytes; the rounding costs CG about 10% more iterations (problem 2,
-  // the beat). The factor and its inertia are the double-precision factorisation's.
+  // this reads half the bytes; the rounding costs CG 1-2% more iterations in the beat, 12% in
+  // problem 2. The factor and its inertia are the double-precision factorisation's.
   Eigen::VectorXd solve_single(const Eigen::VectorXd& b) const;
 
   double factor_nonzeros() const { return lnz_; }  // of L, as CHOLMOD counts them
