@@ -337,8 +337,9 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
   }
   for (int k = 0; k < n_ && !result.breakdown; ++k)
     if (sign_[k] < 0) ++result.negative_pivots;
+  // The single-precision copy waits for a solve: a shift search rejects most of its trials.
   single_.clear();
-  if (!result.breakdown) single_.assign(values_.begin(), values_.end());
+  factored_ = !result.breakdown;
   return result;
 }
 
@@ -420,7 +421,8 @@ Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
 }
 
 Eigen::VectorXd SupernodalLDL::solve_single(const Eigen::VectorXd& b) const {
-  if (single_.empty()) fail_runtime("SupernodalLDL: no factor to solve with");
+  if (!factored_) fail_runtime("SupernodalLDL: no factor to solve with");
+  if (single_.empty()) single_.assign(values_.begin(), values_.end());
   return solve_with(single_, b);
 }
 

@@ -83,7 +83,10 @@ class SupernodalLDL {
                                    // triangle
   std::vector<long> diagonal_;     // per unknown of M: the place of its diagonal in values_
   std::vector<double> values_;
-  std::vector<float> single_;  // values_ rounded, after a factorisation without breakdown
+  bool factored_ = false;  // the last factorisation had no breakdown
+  // values_ rounded, made by the first solve_single after a factorisation (the object is not
+  // for solves from several threads at once).
+  mutable std::vector<float> single_;
   std::vector<double> sign_;   // per column of L
   std::vector<double> scale_;  // per column: |diagonal of M|, for the breakdown test
   long value_count_ = 0;

@@ -323,7 +323,7 @@ Eigen::VectorXd StaticSolver::factor_solve(const Eigen::VectorXd& b) const {
 
 Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
                                             const std::vector<LowRankTerm>& low_rank,
-                                            NewtonReport& report, double tolerance) {
+                                            NewtonReport& report, double tolerance, int iteration) {
   const Stopwatch start;
   if (tolerance <= 0) tolerance = options_.cg_tolerance;
   const BlockMatrix& K = problem_.matrix();
@@ -432,20 +432,20 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       // larger shifts than its last (problem 2: about 200 and 20 N/m), and consecutive steps
       // alike. Else from a tenth of the last shift that worked, and at least CG's bound.
       const double d = K.diagonal().cwiseAbs().maxCoeff();
-      const bool at_iteration = iteration_ >= 0;
-      if (at_iteration && iteration_shift_.size() <= std::size_t(iteration_))
-        iteration_shift_.resize(iteration_ + 1, 0.0);
-      const double first = at_iteration && iteration_shift_[iteration_] > 0
-                               ? iteration_shift_[iteration_]
+      const bool at_iteration = iteration >= 0;
+      if (at_iteration && iteration_shift_.size() <= std::size_t(iteration))
+        iteration_shift_.resize(iteration + 1, 0.0);
+      const double first = at_iteration && iteration_shift_[iteration] > 0
+                               ? iteration_shift_[iteration]
                                : std::max(0.1 * shift_, least_shift);
       for (double tau = std::max(1e-8 * d, first); tau < d && !done; tau *= 10) {
         ++report.factorisations;
         spdlog::debug("iteration {}: indefinite tangent{}, factorising with shift {:.3g} N/m",
-                      iteration_, indefinite ? " (negative curvature in CG)" : "", tau);
+                      iteration, indefinite ? " (negative curvature in CG)" : "", tau);
         if (factorise(K, tau) && solve_fresh(tau)) {
           done = true;
           shift_ = tau;
-          if (at_iteration) iteration_shift_[iteration_] = tau;
+          if (at_iteration) iteration_shift_[iteration] = tau;
           ++report.shifted_factorisations;
         }
       }
@@ -536,9 +536,7 @@ NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max)
     // Round-off is no target to aim at loosely: a step must land below it.
     const double eta =
         forcing(report.residuals, std::max(options_.residual_tolerance * r0, floor), forcing_max);
-    iteration_ = it;
-    const Eigen::VectorXd dx = K.extend(linear_solve(-R, report, eta));
-    iteration_ = -1;
+    const Eigen::VectorXd dx = K.extend(linear_solve(-R, report, eta, it));
     const Eigen::VectorXd dx_free = K.restrict(dx);
     // s(alpha) = dx . R(x + alpha dx), the energy's slope along dx for conservative problems;
     // s(0) < 0 for a descent direction.

@@ -196,8 +196,10 @@ class StaticSolver {
   // (Cholesky, shifted Cholesky if indefinite, LU if non-symmetric); the low-rank terms by
   // Woodbury. For Newton iterations built outside this class (the beat's pressures).
   // tolerance: CG's relative residual on the old factor (<= 0: options().cg_tolerance).
+  // iteration: the Newton iteration of a load or time step this solve is for (-1: none), whose
+  // last shift an indefinite tangent's shift search starts from.
   Eigen::VectorXd solve_tangent(const Eigen::VectorXd& rhs, const std::vector<LowRankTerm>& terms,
-                                NewtonReport& report, double tolerance = 0);
+                                NewtonReport& report, double tolerance = 0, int iteration = -1);
   // The counters of solve_tangent calls made from outside, added to the totals.
   void count(const NewtonReport& report) { totals_.add(report); }
   const SolverTotals& totals() const { return totals_; }
@@ -208,9 +210,9 @@ class StaticSolver {
   }
 
  private:
-  Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report,
-                               double tolerance = 0) {
-    return solve_tangent(rhs, {}, report, tolerance);
+  Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report, double tolerance,
+                               int iteration) {
+    return solve_tangent(rhs, {}, report, tolerance, iteration);
   }
   double load_scale();
   // Newton at a fixed load factor, CG's tolerance on old factors at most forcing_max (0: always
@@ -239,9 +241,8 @@ class StaticSolver {
   LowRankBasis basis_;
   long factorisation_count_ = 0, basis_factor_ = -1;
   double shift_ = 0;
-  // The Newton iteration a static or dynamic step is at (for solve_tangent), and per iteration
-  // the shift the last search at that iteration settled on (0: none needed or none yet).
-  int iteration_ = -1;
+  // Per Newton iteration, the shift the last search at that iteration settled on (0: none
+  // needed or none yet).
   std::vector<double> iteration_shift_;
   double forcing_ = 0;  // the last forcing term
   double load_scale_ = -1;
