@@ -134,8 +134,10 @@ double solve_seconds(const Solver& solver, Eigen::Index n) {
 struct SupernodalLDLSolver {
   SupernodalLDL ldl;
   void analyzePattern(const Eigen::SparseMatrix<double>& M) { ldl.analyze(M); }
+  bool single_factor = false;  // factorised in single precision (then its solve is too)
   void factorize(const Eigen::SparseMatrix<double>& M) {
-    if (ldl.factorize(M).breakdown) throw std::runtime_error("LDL' broke down");
+    if (ldl.factorize(M, 0, 0, single_factor).breakdown)
+      throw std::runtime_error("LDL' broke down");
   }
   bool single = false;  // the single-precision solve that preconditions CG
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const {
@@ -236,6 +238,9 @@ int main(int argc, char** argv) {
       const Eigen::VectorXd b = Eigen::VectorXd::Ones(Mc.rows());
       std::printf("%-28s %8.3f s   residual %.1e\n", "  in single precision",
                   solve_seconds(own, Mc.rows()), (Mc * own.solve(b) - b).norm() / b.norm());
+      SupernodalLDLSolver single;
+      single.single_factor = true;
+      time_factorisation("  factorised in single", single, Mc, 3);
 #ifdef HEART_HAVE_MUMPS
       time_mumps("mixed_u_p MUMPS LDL'", M);
 #else

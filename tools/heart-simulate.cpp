@@ -83,10 +83,11 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
   spdlog::info(
       "{} tetrahedra, {} steps: {} Newton iterations ({:.2f} per step), {} factorisations ({} "
       "shifted), {} CG iterations on reused factors, largest final residual {:.2e} N; {:.1f} s "
-      "(assembly {:.1f} s, linear solves {:.1f} s)",
+      "(assembly {:.1f} s, linear solves {:.1f} s, of which factorisations {:.1f} s)",
       mesh.tets.size(), s.steps, s.step_iterations, double(s.step_iterations) / s.steps,
       s.solver.factorisations, s.solver.shifted_factorisations, s.solver.cg_iterations,
-      s.max_final_residual, s.seconds, s.solver.assembly_seconds, s.solver.solve_seconds);
+      s.max_final_residual, s.seconds, s.solver.assembly_seconds, s.solver.solve_seconds,
+      s.solver.factor_seconds);
   io::write_csv(out.add(output), r.curves);
   if (!a.series.empty())
     io::write_pvd(out.add(a.series), frames, std::filesystem::path(a.series).parent_path());
@@ -182,9 +183,11 @@ int main(int argc, char** argv) {
     const double seconds = start.seconds();
     spdlog::info(
         "{} tetrahedra, {} free dofs: {} Newton iterations, {} factorisations, {:.2f} s "
-        "(assembly {:.2f} s, linear solves {:.2f} s); factor nonzeros {:.3g}",
+        "(assembly {:.2f} s, linear solves {:.2f} s, of which factorisations {:.2f} s); factor "
+        "nonzeros {:.3g}",
         mesh.tets.size(), r.free_dofs, r.solver.iterations, r.solver.factorisations, seconds,
-        r.solver.assembly_seconds, r.solver.solve_seconds, r.factor_nonzeros);
+        r.solver.assembly_seconds, r.solver.solve_seconds, r.solver.factor_seconds,
+        r.factor_nonzeros);
     cli::OutputFiles out;
     io::write_csv(out.add(output), r.path);
     if (!deformed.empty()) {

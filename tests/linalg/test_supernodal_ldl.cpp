@@ -116,6 +116,37 @@ TEST(SupernodalLDL, SinglePrecisionSolvePreconditions) {
   EXPECT_LT((y - x).norm(), 1e-11 * x.norm());
 }
 
+// Factorised in single precision: the same inertia as in double (Sylvester's count, also for
+// indefinite A, and through the blocked path at 16^3), a solve good to single precision, and
+// iterative refinement on it recovering the double-precision solution.
+TEST(SupernodalLDL, SinglePrecisionFactorKeepsTheInertia) {
+  for (double shift : {-5.5, -6.5, -7.5}) {
+    const SaddlePoint sp = saddle_point(6, shift, 3);
+    SupernodalLDL ldl;
+    const auto r = ldl.factorize(sp.M, 0, 0, true);
+    ASSERT_FALSE(r.breakdown) << shift;
+    EXPECT_TRUE(ldl.single());
+    EXPECT_EQ(r.negative_pivots, negative_eigenvalues(sp.M)) << shift;
+  }
+  const SaddlePoint sp = saddle_point(16, 0.1);
+  SupernodalLDL ldl;
+  const auto r = ldl.factorize(sp.M, 0, 0, true);
+  ASSERT_FALSE(r.breakdown);
+  EXPECT_EQ(r.negative_pivots, sp.pressures);
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
+  const Eigen::VectorXd b = sp.M * x;
+  Eigen::VectorXd y = ldl.solve(b);
+  const double first = (y - x).norm() / x.norm();
+  EXPECT_GT(first, 1e-12);  // it is single precision
+  EXPECT_LT(first, 1e-4);
+  for (int k = 0; k < 5; ++k) y += ldl.solve(b - sp.M * y);
+  EXPECT_LT((y - x).norm(), 1e-11 * x.norm());
+  // A double-precision factorisation after it is double again.
+  ldl.factorize(sp.M);
+  EXPECT_FALSE(ldl.single());
+  EXPECT_LT((ldl.solve(b) - x).norm(), 1e-10 * x.norm());
+}
+
 // The subtrees run on threads: factorising again gives the same bits.
 TEST(SupernodalLDL, RepeatsExactly) {
   const SaddlePoint sp = saddle_point(14, 0.1, 5);

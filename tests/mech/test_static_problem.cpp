@@ -49,6 +49,10 @@ TEST(StaticProblem, ParsesUnitsAndStages) {
   EXPECT_EQ(p.pressure, PressureIterate::mixed);
   EXPECT_DOUBLE_EQ(p.newton.forcing_max, NewtonOptions{}.forcing_max);
   EXPECT_TRUE(p.newton.saddle_point);
+  EXPECT_TRUE(p.newton.single_precision_factor);
+  EXPECT_FALSE(
+      parse_static_problem(std::string(kP2) + "newton: {factor_precision: double}\n", "p2.yaml")
+          .newton.single_precision_factor);
   std::string yaml = std::string(kP2) + "newton: {forcing: 0, factorisation: condensed}\n";
   yaml.replace(yaml.find("K: 10 MPa"), 9, "K: 10 MPa, pressure: displacement");
   const StaticProblem d = parse_static_problem(yaml, "p2.yaml");
@@ -71,6 +75,7 @@ TEST(StaticProblem, RefusalsNameTheKeyAndLine) {
   expect_refused(std::string(kP2) + "fibres: nodes\n", "expected one of");
   expect_refused(std::string(kP2) + "newton: {forcing: 1}\n", "newton.forcing");
   expect_refused(std::string(kP2) + "newton: {factorisation: lu}\n", "expected one of");
+  expect_refused(std::string(kP2) + "newton: {factor_precision: half}\n", "expected one of");
 }
 
 TEST(StaticProblem, LandProblem2CoarseRegression) {
@@ -86,25 +91,26 @@ TEST(StaticProblem, LandProblem2CoarseRegression) {
   EXPECT_NEAR(r.path.numbers("cavity_pressure_kPa").back(), 10, 1e-9);
   // The indefinite tangents' shift search: no factorisation of a tangent CG has shown to be
   // indefinite, and each Newton iteration's search starts from the shift it settled on in the
-  // last load step, or from CG's bound (32 factorisations, 7 of them shifted; 40 before, the
-  // same apexes).
-  EXPECT_LE(r.solver.factorisations, 32);
+  // last load step, or from CG's bound (27 factorisations with the single-precision LDL', 25
+  // in double, 7 of them shifted; 40 before, the same apexes).
+  EXPECT_LE(r.solver.factorisations, 27);
   EXPECT_GT(r.solver.shifted_factorisations, 0);
 }
 
 TEST(StaticProblem, MixedPressureForcingAndFactorisationKeepTheSolution) {
   // The mixed pressure in the tangent and the loose CG tolerances far from the solution change
   // the Newton path, not where it ends (resolution 1, the benchmark input); nor does the
-  // factorisation (saddle-point LDL' or condensed Cholesky).
+  // factorisation (saddle-point LDL' in single or double precision, or condensed Cholesky).
   const auto land = phantom::land_ellipsoid(1);
   StaticProblem p = read_static_problem(HEART_SOURCE_DIR "/samples/verification/land2015_p2.yaml");
   std::vector<double> endo;
   for (PressureIterate pressure : {PressureIterate::mixed, PressureIterate::displacement})
     for (double forcing : {0.1, 0.0})
-      for (bool saddle_point : {true, false}) {
+      for (int factor : {0, 1, 2}) {
         p.pressure = pressure;
         p.newton.forcing_max = forcing;
-        p.newton.saddle_point = saddle_point;
+        p.newton.saddle_point = factor < 2;
+        p.newton.single_precision_factor = factor == 0;
         const StaticResult r = run_static_problem(p, land.mesh, land.surfaces, "land");
         endo.push_back(r.path.numbers("endo_apex_z_mm").back());
       }

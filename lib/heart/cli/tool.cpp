@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 
 #include "heart/core/error.h"
+#include "heart/linalg/blas.h"
 #include "heart/version.h"
 
 namespace heart::cli {
@@ -45,6 +46,7 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   spdlog::set_level(quiet_ ? spdlog::level::warn
                            : (verbose_ ? spdlog::level::debug : spdlog::level::info));
   g_progress = !quiet_;
+  spdlog::debug("BLAS: {} ({} kernels)", blas_library(), blas_kernels());
 
   try {
     body();

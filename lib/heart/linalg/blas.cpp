@@ -23,6 +23,13 @@ ParallelBlas::~ParallelBlas() {
   set_blas_threads(1);
 }
 
+std::string blas_kernels() {
+  using CoreName = char* (*)();
+  const auto name = reinterpret_cast<CoreName>(dlsym(RTLD_DEFAULT, "openblas_get_corename"));
+  const char* core = name ? name() : nullptr;
+  return core ? core : "";
+}
+
 std::string blas_library() {
   Dl_info info{};
   if (dladdr(reinterpret_cast<void*>(&dgemm_), &info) && info.dli_fname) {

@@ -15,6 +15,12 @@ void dtrsv_(const char* uplo, const char* trans, const char* diag, const int* n,
 void dgemv_(const char* trans, const int* m, const int* n, const double* alpha, const double* a,
             const int* lda, const double* x, const int* incx, const double* beta, double* y,
             const int* incy);
+void sgemm_(const char* transa, const char* transb, const int* m, const int* n, const int* k,
+            const float* alpha, const float* a, const int* lda, const float* b, const int* ldb,
+            const float* beta, float* c, const int* ldc);
+void strsm_(const char* side, const char* uplo, const char* transa, const char* diag, const int* m,
+            const int* n, const float* alpha, const float* a, const int* lda, float* b,
+            const int* ldb);
 void strsv_(const char* uplo, const char* trans, const char* diag, const int* n, const float* a,
             const int* lda, float* x, const int* incx);
 void sgemv_(const char* trans, const int* m, const int* n, const float* alpha, const float* a,
@@ -38,6 +44,10 @@ struct ParallelBlas {
   ParallelBlas(const ParallelBlas&) = delete;
   ParallelBlas& operator=(const ParallelBlas&) = delete;
 };
+
+// The kernels OpenBLAS chose, or was told by OPENBLAS_CORETYPE, to run ("Haswell",
+// "Cooperlake", ...); "" when the BLAS is not OpenBLAS.
+std::string blas_kernels();
 
 // The shared library that provides BLAS's dgemm in this process (for checking that CHOLMOD
 // runs on OpenBLAS rather than the reference BLAS).

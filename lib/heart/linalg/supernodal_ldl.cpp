@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <mutex>
+#include <type_traits>
 
 #include "heart/core/error.h"
 #include "heart/core/parallel.h"
@@ -14,11 +15,14 @@
 namespace heart {
 
 namespace {
-constexpr double kOne = 1, kMinusOne = -1, kZero = 0;
+constexpr double kOne = 1;
 constexpr int kIncrement = 1;
 // A pivot smaller than this share of its column's diagonal in M is a breakdown: with no
 // pivoting, dividing by it would amplify round-off without bound.
+template <class T>
 constexpr double kBreakdown = 1e-13;
+template <>
+constexpr double kBreakdown<float> = 1e-6;
 // Columns of a supernode factorised together before the BLAS 3 update of the others.
 constexpr int kPanel = 64;
 // Columns of the later ones updated by one matrix product after a panel.
@@ -29,7 +33,35 @@ constexpr int kGroups = 2;
 // A top supernode whose descendants' updates take more multiply-adds than this splits them between
 // two threads (below it, starting the threads costs more than it saves).
 constexpr double kSplitUpdateWork = 4e6;
+
+// The BLAS 3 kernels of the factorisation, by precision.
+void gemm(const char* ta, const char* tb, int m, int n, int k, double alpha, const double* A,
+          int lda, const double* B, int ldb, double beta, double* C, int ldc) {
+  dgemm_(ta, tb, &m, &n, &k, &alpha, A, &lda, B, &ldb, &beta, C, &ldc);
+}
+void gemm(const char* ta, const char* tb, int m, int n, int k, float alpha, const float* A, int lda,
+          const float* B, int ldb, float beta, float* C, int ldc) {
+  sgemm_(ta, tb, &m, &n, &k, &alpha, A, &lda, B, &ldb, &beta, C, &ldc);
+}
+// B = B L^-T, L lower triangular n x n.
+void trsm_right_lower_transposed(int m, int n, const double* L, int ldl, double* B, int ldb) {
+  dtrsm_("R", "L", "T", "N", &m, &n, &kOne, L, &ldl, B, &ldb);
+}
+void trsm_right_lower_transposed(int m, int n, const float* L, int ldl, float* B, int ldb) {
+  const float one = 1;
+  strsm_("R", "L", "T", "N", &m, &n, &one, L, &ldl, B, &ldb);
+}
+
 }  // namespace
+
+template <>
+std::vector<double>& SupernodalLDL::values_in<double>() {
+  return values_;
+}
+template <>
+std::vector<float>& SupernodalLDL::values_in<float>() {
+  return single_;
+}
 
 void SupernodalLDL::analyze(const Eigen::SparseMatrix<double>& M) {
   if (M.rows() != M.cols() || M.rows() == 0 || !M.isCompressed())
@@ -197,11 +229,13 @@ void SupernodalLDL::schedule() {
 // Supernode s's columns c1 .. c2 less every descendant d's update, in the order listed (the
 // sums, and so the factor, do not depend on the thread count or timing): C = L_d(q1:, :) S_d
 // L_d(q1:q2, :)', rows q1 .. q2 of d those in c1 .. c2, from position_[d] on.
+template <class T>
 void SupernodalLDL::update_columns(int s, int c1, int c2, const std::vector<int>& descendants,
-                                   const std::vector<int>& map, Workspace& w) {
+                                   const std::vector<int>& map, Workspace<T>& w) {
   const int k1 = super_[s];
   const int nsrow = row_ptr_[s + 1] - row_ptr_[s];
-  double* Ls = values_.data() + value_ptr_[s];
+  std::vector<T>& values = values_in<T>();
+  T* Ls = values.data() + value_ptr_[s];
   for (const int d : descendants) {
     const int ndcol = super_[d + 1] - super_[d];
     const int ndrow = row_ptr_[d + 1] - row_ptr_[d];
@@ -212,19 +246,18 @@ void SupernodalLDL::update_columns(int s, int c1, int c2, const std::vector<int>
     while (q2 < ndrow && drows[q2] < c2) ++q2;
     const int m = ndrow - q1, n = q2 - q1;  // update rows, and columns
     if (n == 0) continue;
-    const double* Ld = values_.data() + value_ptr_[d];
+    const T* Ld = values.data() + value_ptr_[d];
     w.scaled.resize(static_cast<size_t>(n) * ndcol);
     for (int c = 0; c < ndcol; ++c) {
-      const double sg = sign_[super_[d] + c];
+      const T sg = static_cast<T>(sign_[super_[d] + c]);
       for (int i = 0; i < n; ++i)
         w.scaled[i + static_cast<size_t>(c) * n] = sg * Ld[q1 + i + static_cast<size_t>(c) * ndrow];
     }
     w.update.resize(static_cast<size_t>(m) * n);
-    dgemm_("N", "T", &m, &n, &ndcol, &kOne, Ld + q1, &ndrow, w.scaled.data(), &n, &kZero,
-           w.update.data(), &m);
+    gemm("N", "T", m, n, ndcol, T(1), Ld + q1, ndrow, w.scaled.data(), n, T(0), w.update.data(), m);
     for (int j = 0; j < n; ++j) {
-      double* column = Ls + static_cast<size_t>(drows[q1 + j] - k1) * nsrow;
-      const double* u = w.update.data() + static_cast<size_t>(j) * m;
+      T* column = Ls + static_cast<size_t>(drows[q1 + j] - k1) * nsrow;
+      const T* u = w.update.data() + static_cast<size_t>(j) * m;
       for (int i = j; i < m; ++i) column[map[drows[q1 + i]]] -= u[i];
     }
   }
@@ -233,9 +266,9 @@ void SupernodalLDL::update_columns(int s, int c1, int c2, const std::vector<int>
 // Supernode s: the updates of every earlier supernode d with rows in its columns (listed in
 // head_[s]; position_[d] is where d's next rows start), then its own factorisation, then s
 // listed for the supernode its next rows fall in. link(d, target) lists d for target.
-template <class Link>
-void SupernodalLDL::left_looking(int s, Workspace& w, Result& result, const Link& link,
-                                 Workspace* second) {
+template <class T, class Link>
+void SupernodalLDL::left_looking(int s, Workspace<T>& w, Result& result, const Link& link,
+                                 Workspace<T>* second) {
   const int k1 = super_[s], k2 = super_[s + 1];
   const int nsrow = row_ptr_[s + 1] - row_ptr_[s], nscol = k2 - k1;
   for (int p = row_ptr_[s]; p < row_ptr_[s + 1]; ++p) w.map[rows_[p]] = p - row_ptr_[s];
@@ -284,16 +317,37 @@ void SupernodalLDL::left_looking(int s, Workspace& w, Result& result, const Link
 }
 
 SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>& M, double shift,
-                                               int shifted) {
+                                               int shifted, bool single) {
   if (!analyzed() || M.nonZeros() != static_cast<long>(destination_.size()) || M.rows() != n_)
     analyze(M);
   if (!M.isCompressed()) fail_runtime("SupernodalLDL: a compressed matrix is needed");
-  values_.assign(static_cast<size_t>(value_count_), 0.0);
+  single_factor_ = single;
+  Result result;
+  if (single) {
+    std::vector<double>().swap(values_);
+    result = factorize_in<float>(M, shift, shifted);
+  } else {
+    // The single-precision copy waits for a solve: a shift search rejects most of its trials.
+    single_.clear();
+    result = factorize_in<double>(M, shift, shifted);
+  }
+  factored_ = !result.breakdown;
+  return result;
+}
+
+template <class T>
+SupernodalLDL::Result SupernodalLDL::factorize_in(const Eigen::SparseMatrix<double>& M,
+                                                  double shift, int shifted) {
+  std::vector<T>& values = values_in<T>();
+  values.assign(static_cast<size_t>(value_count_), T(0));
   const double* x = M.valuePtr();
   for (size_t e = 0; e < destination_.size(); ++e)
-    if (destination_[e] >= 0) values_[destination_[e]] += x[e];
-  for (int j = 0; j < std::min(shifted, n_); ++j) values_[diagonal_[j]] += shift;
-  for (int j = 0; j < n_; ++j) scale_[inverse_[j]] = std::abs(values_[diagonal_[j]]);
+    if (destination_[e] >= 0) values[destination_[e]] += static_cast<T>(x[e]);
+  for (int j = 0; j < n_; ++j) {
+    const double d = values[diagonal_[j]] + (j < shifted ? shift : 0.0);
+    values[diagonal_[j]] = static_cast<T>(d);
+    scale_[inverse_[j]] = std::abs(d);
+  }
   head_.assign(nsuper_, -1);
   next_.assign(nsuper_, -1);
   position_.assign(nsuper_, 0);
@@ -313,7 +367,7 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
       groups,
       [&](std::size_t begin, std::size_t end) {
         for (std::size_t t = begin; t < end; ++t) {
-          Workspace w;
+          Workspace<T> w;
           w.map.assign(n_, -1);
           for (const auto& [lo, hi] : subtrees_[t])
             for (int s = lo; s <= hi && !results[t].breakdown; ++s)
@@ -330,48 +384,46 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
   // The top, on one thread with parallel BLAS.
   {
     const ParallelBlas blas;
-    Workspace w, second;
+    Workspace<T> w, second;
     w.map.assign(n_, -1);
     for (int s = 0; s < nsuper_ && !result.breakdown; ++s)
       if (in_subtree_[s] < 0) left_looking(s, w, result, link, &second);
   }
   for (int k = 0; k < n_ && !result.breakdown; ++k)
     if (sign_[k] < 0) ++result.negative_pivots;
-  // The single-precision copy waits for a solve: a shift search rejects most of its trials.
-  single_.clear();
-  factored_ = !result.breakdown;
   return result;
 }
 
 // The supernode's own columns, right-looking by panels: each panel's diagonal block
 // unblocked, the rows below by a triangular solve, the later columns by one matrix product.
-void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
+template <class T>
+void SupernodalLDL::factor_supernode(int s, Workspace<T>& w, Result& result) {
   const int k1 = super_[s], nscol = super_[s + 1] - k1;
   const int ld = row_ptr_[s + 1] - row_ptr_[s];
-  double* L = values_.data() + value_ptr_[s];
-  auto at = [&](int i, int j) -> double& { return L[i + static_cast<size_t>(j) * ld]; };
-  std::vector<double>& scaled = w.scaled;
+  T* L = values_in<T>().data() + value_ptr_[s];
+  auto at = [&](int i, int j) -> T& { return L[i + static_cast<size_t>(j) * ld]; };
+  std::vector<T>& scaled = w.scaled;
   for (int jb = 0; jb < nscol; jb += kPanel) {
     const int b = std::min(kPanel, nscol - jb);
     for (int j = jb; j < jb + b; ++j) {
-      const double d = at(j, j);
-      if (!(std::abs(d) > kBreakdown * scale_[k1 + j])) {
+      const T d = at(j, j);
+      if (!(std::abs(d) > kBreakdown<T> * scale_[k1 + j])) {
         result.breakdown = true;
         return;
       }
-      const double sg = d > 0 ? 1.0 : -1.0, l = std::sqrt(std::abs(d));
+      const T sg = d > 0 ? 1 : -1, l = std::sqrt(std::abs(d));
       sign_[k1 + j] = sg;
       at(j, j) = l;
       for (int i = j + 1; i < jb + b; ++i) at(i, j) /= sg * l;
       for (int k = j + 1; k < jb + b; ++k) {
-        const double f = sg * at(k, j);
+        const T f = sg * at(k, j);
         for (int i = k; i < jb + b; ++i) at(i, k) -= at(i, j) * f;
       }
     }
     const int below = ld - (jb + b);
     if (below == 0) continue;
     // L21 = M21 L11^-T S.
-    dtrsm_("R", "L", "T", "N", &below, &b, &kOne, &at(jb, jb), &ld, &at(jb + b, jb), &ld);
+    trsm_right_lower_transposed(below, b, &at(jb, jb), ld, &at(jb + b, jb), ld);
     for (int j = jb; j < jb + b; ++j)
       if (sign_[k1 + j] < 0)
         for (int i = jb + b; i < ld; ++i) at(i, j) = -at(i, j);
@@ -380,7 +432,7 @@ void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
     // The later columns: M(jb+b:, jb+b:nscol) -= L(jb+b:, panel) S L(jb+b:nscol, panel)'.
     scaled.resize(static_cast<size_t>(later) * b);
     for (int c = 0; c < b; ++c) {
-      const double sg = sign_[k1 + jb + c];
+      const T sg = static_cast<T>(sign_[k1 + jb + c]);
       for (int i = 0; i < later; ++i)
         scaled[i + static_cast<size_t>(c) * later] = sg * at(jb + b + i, jb + c);
     }
@@ -389,8 +441,8 @@ void SupernodalLDL::factor_supernode(int s, Workspace& w, Result& result) {
     // supernode.
     for (int c = 0; c < later; c += kTrailing) {
       const int width = std::min(kTrailing, later - c), rows = below - c;
-      dgemm_("N", "T", &rows, &width, &b, &kMinusOne, &at(jb + b + c, jb), &ld, scaled.data() + c,
-             &later, &kOne, &at(jb + b + c, jb + b + c), &ld);
+      gemm("N", "T", rows, width, b, T(-1), &at(jb + b + c, jb), ld, scaled.data() + c, later, T(1),
+           &at(jb + b + c, jb + b + c), ld);
     }
   }
 }
@@ -417,6 +469,7 @@ void gemv(const char* trans, int m, int n, float alpha, const float* A, int ld, 
 }  // namespace
 
 Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
+  if (single_factor_) return solve_single(b);
   return solve_with(values_, b);
 }
 

@@ -34,8 +34,13 @@ class SupernodalLDL {
     int negative_pivots = 0;
   };
   // Factorises M + shift I on the first shifted unknowns. The pattern must be the analysed one
-  // (a matrix of another size or count of nonzeros is analysed afresh).
-  Result factorize(const Eigen::SparseMatrix<double>& M, double shift = 0, int shifted = 0);
+  // (a matrix of another size or count of nonzeros is analysed afresh). single: in single
+  // precision (float BLAS 3, half the bytes), for a factor that only preconditions; a pivot
+  // below 1e-6 of its diagonal is then a breakdown (1e-13 in double).
+  Result factorize(const Eigen::SparseMatrix<double>& M, double shift = 0, int shifted = 0,
+                   bool single = false);
+  bool single() const { return single_factor_; }
+  // With a single-precision factor, in single precision.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
   // The solve with a copy of the factor rounded to single precision, in single precision: for
   // preconditioning (CG makes up the accuracy). The triangular solves are memory bound, and
@@ -47,22 +52,30 @@ class SupernodalLDL {
   double factor_flops() const { return flops_; }
 
  private:
+  template <class T>
   struct Workspace {
     std::vector<int> map;  // row -> place in the current supernode's rows, else -1
-    std::vector<double> update, scaled;
+    std::vector<T> update, scaled;
     std::vector<int> descendants;
   };
   void schedule();
+  // The factor's values in precision T: values_ or single_.
+  template <class T>
+  std::vector<T>& values_in();
+  template <class T>
+  Result factorize_in(const Eigen::SparseMatrix<double>& M, double shift, int shifted);
   // second: a workspace for a second thread, with which a top supernode splits its
   // descendants' updates by columns (nullptr: one thread).
-  template <class Link>
-  void left_looking(int s, Workspace& w, Result& result, const Link& link,
-                    Workspace* second = nullptr);
+  template <class T, class Link>
+  void left_looking(int s, Workspace<T>& w, Result& result, const Link& link,
+                    Workspace<T>* second = nullptr);
   // The updates of s's columns c1 .. c2 by each of `descendants`, placed through `map` (row ->
   // place in s); w holds only the buffers.
+  template <class T>
   void update_columns(int s, int c1, int c2, const std::vector<int>& descendants,
-                      const std::vector<int>& map, Workspace& w);
-  void factor_supernode(int s, Workspace& w, Result& result);
+                      const std::vector<int>& map, Workspace<T>& w);
+  template <class T>
+  void factor_supernode(int s, Workspace<T>& w, Result& result);
   template <class T>
   Eigen::VectorXd solve_with(const std::vector<T>& values, const Eigen::VectorXd& b) const;
 
@@ -83,9 +96,10 @@ class SupernodalLDL {
                                    // triangle
   std::vector<long> diagonal_;     // per unknown of M: the place of its diagonal in values_
   std::vector<double> values_;
-  bool factored_ = false;  // the last factorisation had no breakdown
-  // values_ rounded, made by the first solve_single after a factorisation (the object is not
-  // for solves from several threads at once).
+  bool factored_ = false;       // the last factorisation had no breakdown
+  bool single_factor_ = false;  // and was in single precision, into single_ (values_ empty)
+  // Else values_ rounded, made by the first solve_single after a factorisation (the object is
+  // not for solves from several threads at once).
   mutable std::vector<float> single_;
   std::vector<double> sign_;   // per column of L
   std::vector<double> scale_;  // per column: |diagonal of M|, for the breakdown test

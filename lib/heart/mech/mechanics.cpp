@@ -16,8 +16,10 @@ namespace heart::mech {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-// CG iterations that refine a fresh saddle-point factor's solution (usually one or two).
+// CG iterations that refine a fresh saddle-point factor's solution (usually one or two; with
+// a single-precision factor, a few more).
 constexpr int kRefinementIterations = 4;
+constexpr int kSingleRefinementIterations = 8;
 
 Eigen::Matrix3d cross_matrix(const Eigen::Vector3d& u) {
   Eigen::Matrix3d m;
@@ -285,6 +287,7 @@ void SolverTotals::add(const NewtonReport& r) {
   cg_iterations += r.cg_iterations;
   assembly_seconds += r.assembly_seconds;
   solve_seconds += r.solve_seconds;
+  factor_seconds += r.factor_seconds;
 }
 
 std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
@@ -294,22 +297,35 @@ std::vector<std::pair<std::string, double>> SolverTotals::rows() const {
           {"shifted_factorisations", double(shifted_factorisations)},
           {"cg_iterations", double(cg_iterations)},
           {"assembly_s", assembly_seconds},
-          {"linear_solve_s", solve_seconds}};
+          {"linear_solve_s", solve_seconds},
+          {"factorisation_s", factor_seconds}};
 }
 
-bool StaticSolver::factorise(const BlockMatrix& K, double shift, bool saddle_point) {
+bool StaticSolver::factorise(const BlockMatrix& K, double shift, NewtonReport& report, Form form) {
   ++factorisation_count_;
-  if (saddle_point && options_.saddle_point && K.has_patch_terms()) {
+  ++report.factorisations;
+  const Stopwatch start;
+  bool positive = false;
+  factor_ = Factor::condensed;
+  if (form != Form::condensed && options_.saddle_point && K.has_patch_terms()) {
     const auto& M = K.saddle_point();
-    const auto r = ldl_.factorize(M, shift, K.free_dofs());
+    const bool single = form == Form::preferred && options_.single_precision_factor;
+    auto r = ldl_.factorize(M, shift, K.free_dofs(), single);
+    if (r.breakdown && single) {
+      spdlog::debug("the single-precision LDL' met a vanishing pivot: in double precision");
+      r = ldl_.factorize(M, shift, K.free_dofs(), false);
+    }
     if (!r.breakdown) {
       factor_ = Factor::saddle_point;
-      return r.negative_pivots == K.saddle_point_negative_terms();
+      positive = r.negative_pivots == K.saddle_point_negative_terms();
+    } else {
+      spdlog::debug(
+          "the saddle-point LDL' met a vanishing pivot: Cholesky of the condensed tangent");
     }
-    spdlog::debug("the saddle-point LDL' met a vanishing pivot: Cholesky of the condensed tangent");
   }
-  factor_ = Factor::condensed;
-  return cholesky_.try_factorize(K.matrix(), shift);
+  if (factor_ == Factor::condensed) positive = cholesky_.try_factorize(K.matrix(), shift);
+  report.factor_seconds += start.seconds();
+  return positive;
 }
 
 Eigen::VectorXd StaticSolver::factor_solve(const Eigen::VectorXd& b) const {
@@ -323,7 +339,8 @@ Eigen::VectorXd StaticSolver::factor_solve(const Eigen::VectorXd& b) const {
 
 Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
                                             const std::vector<LowRankTerm>& low_rank,
-                                            NewtonReport& report, double tolerance, int iteration) {
+                                            NewtonReport& report, double tolerance, int iteration,
+                                            bool precise) {
   const Stopwatch start;
   if (tolerance <= 0) tolerance = options_.cg_tolerance;
   const BlockMatrix& K = problem_.matrix();
@@ -390,7 +407,6 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
     report.solve_seconds += start.seconds();
     return dx;
   }
-  ++report.factorisations;
   bool done = false;
   reusable_factor_ = false;
   // A fresh factor's solution, by CG on it when the factor is the saddle point's: without
@@ -406,21 +422,29 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   };
   auto solve_fresh = [&](double shift) {
     if (factor_ == Factor::saddle_point) {
-      if (cg(options_.cg_tolerance, kRefinementIterations, shift, dx)) return true;
-      spdlog::debug("CG on the fresh saddle-point factor did not converge: Cholesky");
+      const int iterations = ldl_.single() ? kSingleRefinementIterations : kRefinementIterations;
+      if (cg(options_.cg_tolerance, iterations, shift, dx)) return true;
+      spdlog::debug("CG on the fresh {} saddle-point factor did not converge: {}",
+                    ldl_.single() ? "single-precision" : "double-precision",
+                    ldl_.single() ? "in double precision" : "Cholesky");
       return false;
     }
     solve_with(cholesky_);
     return true;
   };
+  // K + shift I factorised and solved: false if it is not positive definite. A fresh factor CG
+  // cannot refine is replaced by a more accurate one: the single-precision LDL' by the double,
+  // that by the condensed tangent's Cholesky (which solves directly).
+  auto factorise_and_solve = [&](double shift) {
+    if (!factorise(K, shift, report, precise ? Form::saddle_point : Form::preferred)) return false;
+    while (!solve_fresh(shift))
+      if (!factorise(K, shift, report, ldl_.single() ? Form::saddle_point : Form::condensed))
+        return false;
+    return true;
+  };
   if (problem_.symmetric()) {
     // Proven indefinite: straight to the shifts (a factorisation saved).
-    bool positive = !indefinite && factorise(K, 0);
-    if (positive && !solve_fresh(0)) {
-      ++report.factorisations;
-      positive = factorise(K, 0, false) && solve_fresh(0);
-    }
-    if (positive) {
+    if (!indefinite && factorise_and_solve(0)) {
       done = true;
       reusable_factor_ = true;
     } else {
@@ -439,10 +463,9 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
                                ? iteration_shift_[iteration]
                                : std::max(0.1 * shift_, least_shift);
       for (double tau = std::max(1e-8 * d, first); tau < d && !done; tau *= 10) {
-        ++report.factorisations;
         spdlog::debug("iteration {}: indefinite tangent{}, factorising with shift {:.3g} N/m",
                       iteration, indefinite ? " (negative curvature in CG)" : "", tau);
-        if (factorise(K, tau) && solve_fresh(tau)) {
+        if (factorise_and_solve(tau)) {
           done = true;
           shift_ = tau;
           if (at_iteration) iteration_shift_[iteration] = tau;
@@ -453,9 +476,12 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   }
   if (!done) {
     // Non-symmetric (open-face follower loads), or a shift did not help: LU.
+    ++report.factorisations;
     ++report.lu_factorisations;
     factor_ = Factor::none;
+    const Stopwatch lu_start;
     lu_.factorize(K.matrix());
+    report.factor_seconds += lu_start.seconds();
     solve_with(lu_);
   }
   report.solve_seconds += start.seconds();
@@ -536,7 +562,7 @@ NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max)
     // Round-off is no target to aim at loosely: a step must land below it.
     const double eta =
         forcing(report.residuals, std::max(options_.residual_tolerance * r0, floor), forcing_max);
-    const Eigen::VectorXd dx = K.extend(linear_solve(-R, report, eta, it));
+    const Eigen::VectorXd dx = K.extend(linear_solve(-R, report, eta, it, forcing_max <= 0));
     const Eigen::VectorXd dx_free = K.restrict(dx);
     // s(alpha) = dx . R(x + alpha dx), the energy's slope along dx for conservative problems;
     // s(0) < 0 for a descent direction.

@@ -117,6 +117,9 @@ struct NewtonOptions {
   // supernodal_ldl.h): a third of the condensed tangent's factor and a fraction of its flops.
   // false: CHOLMOD's Cholesky of the condensed tangent. Either way the solution is the same.
   bool saddle_point = true;
+  // The saddle-point LDL' in single precision: it only preconditions CG, and its inertia
+  // decides the shifts (a breakdown is retried in double precision).
+  bool single_precision_factor = true;
 };
 
 struct NewtonReport {
@@ -127,14 +130,15 @@ struct NewtonReport {
   int shifted_factorisations = 0;  // Cholesky of K + tau I (indefinite tangents)
   int cg_iterations = 0;           // preconditioned by an earlier factorisation
   std::vector<double> residuals;   // |R| per iteration (N)
-  double assembly_seconds = 0, solve_seconds = 0;
+  // solve_seconds includes factor_seconds, the numeric factorisations' time.
+  double assembly_seconds = 0, solve_seconds = 0, factor_seconds = 0;
 };
 
 // A solver's running totals, and the quantity,value rows a summary CSV gives them.
 struct SolverTotals {
   int iterations = 0, factorisations = 0, lu_factorisations = 0, shifted_factorisations = 0;
   int cg_iterations = 0;
-  double assembly_seconds = 0, solve_seconds = 0;
+  double assembly_seconds = 0, solve_seconds = 0, factor_seconds = 0;
   void add(const NewtonReport& r);
   std::vector<std::pair<std::string, double>> rows() const;
 };
@@ -198,8 +202,11 @@ class StaticSolver {
   // tolerance: CG's relative residual on the old factor (<= 0: options().cg_tolerance).
   // iteration: the Newton iteration of a load or time step this solve is for (-1: none), whose
   // last shift an indefinite tangent's shift search starts from.
+  // precise: factors in double precision whatever the options (the precise directions of
+  // dynamic steps, which start next to their solution, within reach of the round-off floor).
   Eigen::VectorXd solve_tangent(const Eigen::VectorXd& rhs, const std::vector<LowRankTerm>& terms,
-                                NewtonReport& report, double tolerance = 0, int iteration = -1);
+                                NewtonReport& report, double tolerance = 0, int iteration = -1,
+                                bool precise = false);
   // The counters of solve_tangent calls made from outside, added to the totals.
   void count(const NewtonReport& report) { totals_.add(report); }
   const SolverTotals& totals() const { return totals_; }
@@ -211,21 +218,24 @@ class StaticSolver {
 
  private:
   Eigen::VectorXd linear_solve(const Eigen::VectorXd& rhs, NewtonReport& report, double tolerance,
-                               int iteration) {
-    return solve_tangent(rhs, {}, report, tolerance, iteration);
+                               int iteration, bool precise) {
+    return solve_tangent(rhs, {}, report, tolerance, iteration, precise);
   }
   double load_scale();
   // Newton at a fixed load factor, CG's tolerance on old factors at most forcing_max (0: always
-  // cg_tolerance).
+  // cg_tolerance, and factors in double precision: precise directions).
   NewtonReport iterate(Points& x, double lambda, double forcing_max);
   // The CG tolerance of the next Newton direction, from the residual history and the residual
   // the step must reach.
   double forcing(const std::vector<double>& residuals, double target, double forcing_max);
 
   // Factorises the tangent plus shift I on the free dofs: false if that is not positive
-  // definite. The saddle-point form where options_.saddle_point asks for it and saddle_point
-  // allows it, else (or if its LDL' breaks down) the condensed tangent by Cholesky.
-  bool factorise(const BlockMatrix& K, double shift, bool saddle_point = true);
+  // definite. preferred: the saddle-point form where options_.saddle_point asks for it, in the
+  // precision options_ ask for; saddle_point: that form in double precision; else (or if the
+  // LDL' breaks down) the condensed tangent by Cholesky. Counted and timed in report.
+  enum class Form { preferred, saddle_point, condensed };
+  bool factorise(const BlockMatrix& K, double shift, NewtonReport& report,
+                 Form form = Form::preferred);
   Eigen::VectorXd factor_solve(const Eigen::VectorXd& b) const;  // by the last factor
 
   enum class Factor { none, condensed, saddle_point };

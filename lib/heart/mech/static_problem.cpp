@@ -227,6 +227,9 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
     if (n.has("factorisation"))
       p.newton.saddle_point =
           n.text("factorisation", {"saddle_point", "condensed"}) == "saddle_point";
+    if (n.has("factor_precision"))
+      p.newton.single_precision_factor =
+          n.text("factor_precision", {"single", "double"}) == "single";
   }
   if (p.cavity_tag == 0)
     for (const auto& s : p.stages)
