@@ -65,6 +65,21 @@ SaddlePoint saddle_point(int n, double shift, unsigned seed = 1) {
   return sp;
 }
 
+// solve is good to single precision only (it is not double precision), and `steps` steps of
+// iterative refinement on it recover double precision's accuracy.
+template <class Solve>
+void expect_single_precision_refines(const Solve& solve, const Eigen::SparseMatrix<double>& M,
+                                     int steps) {
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(M.rows(), -1, 2);
+  const Eigen::VectorXd b = M * x;
+  Eigen::VectorXd y = solve(b);
+  const double first = (y - x).norm() / x.norm();
+  EXPECT_GT(first, 1e-12);
+  EXPECT_LT(first, 1e-4);
+  for (int k = 0; k < steps; ++k) y += solve(b - M * y);
+  EXPECT_LT((y - x).norm(), 1e-11 * x.norm());
+}
+
 int negative_eigenvalues(const Eigen::SparseMatrix<double>& M) {
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig{Eigen::MatrixXd(M)};
   return static_cast<int>((eig.eigenvalues().array() < 0).count());
@@ -106,14 +121,8 @@ TEST(SupernodalLDL, SinglePrecisionSolvePreconditions) {
   SupernodalLDL ldl;
   EXPECT_THROW(ldl.solve_single(Eigen::VectorXd::Ones(sp.M.rows())), RuntimeError);
   ASSERT_FALSE(ldl.factorize(sp.M).breakdown);
-  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
-  const Eigen::VectorXd b = sp.M * x;
-  Eigen::VectorXd y = ldl.solve_single(b);
-  const double first = (y - x).norm() / x.norm();
-  EXPECT_GT(first, 1e-12);  // it is single precision
-  EXPECT_LT(first, 1e-4);
-  for (int k = 0; k < 4; ++k) y += ldl.solve_single(b - sp.M * y);
-  EXPECT_LT((y - x).norm(), 1e-11 * x.norm());
+  expect_single_precision_refines([&](const Eigen::VectorXd& b) { return ldl.solve_single(b); },
+                                  sp.M, 4);
 }
 
 // Factorised in single precision: the same inertia as in double (Sylvester's count, also for
@@ -133,18 +142,12 @@ TEST(SupernodalLDL, SinglePrecisionFactorKeepsTheInertia) {
   const auto r = ldl.factorize(sp.M, 0, 0, true);
   ASSERT_FALSE(r.breakdown);
   EXPECT_EQ(r.negative_pivots, sp.pressures);
-  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
-  const Eigen::VectorXd b = sp.M * x;
-  Eigen::VectorXd y = ldl.solve(b);
-  const double first = (y - x).norm() / x.norm();
-  EXPECT_GT(first, 1e-12);  // it is single precision
-  EXPECT_LT(first, 1e-4);
-  for (int k = 0; k < 5; ++k) y += ldl.solve(b - sp.M * y);
-  EXPECT_LT((y - x).norm(), 1e-11 * x.norm());
+  expect_single_precision_refines([&](const Eigen::VectorXd& b) { return ldl.solve(b); }, sp.M, 5);
   // A double-precision factorisation after it is double again.
   ldl.factorize(sp.M);
   EXPECT_FALSE(ldl.single());
-  EXPECT_LT((ldl.solve(b) - x).norm(), 1e-10 * x.norm());
+  const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(sp.M.rows(), -1, 2);
+  EXPECT_LT((ldl.solve(sp.M * x) - x).norm(), 1e-10 * x.norm());
 }
 
 // The subtrees run on threads: factorising again gives the same bits.
