@@ -15,7 +15,6 @@
 namespace heart {
 
 namespace {
-constexpr double kOne = 1;
 constexpr int kIncrement = 1;
 // A pivot smaller than this share of its column's diagonal in M is a breakdown: with no
 // pivoting, dividing by it would amplify round-off without bound.
@@ -45,7 +44,8 @@ void gemm(const char* ta, const char* tb, int m, int n, int k, float alpha, cons
 }
 // B = B L^-T, L lower triangular n x n.
 void trsm_right_lower_transposed(int m, int n, const double* L, int ldl, double* B, int ldb) {
-  dtrsm_("R", "L", "T", "N", &m, &n, &kOne, L, &ldl, B, &ldb);
+  const double one = 1;
+  dtrsm_("R", "L", "T", "N", &m, &n, &one, L, &ldl, B, &ldb);
 }
 void trsm_right_lower_transposed(int m, int n, const float* L, int ldl, float* B, int ldb) {
   const float one = 1;

@@ -39,13 +39,13 @@ class SupernodalLDL {
   // below 1e-6 of its diagonal is then a breakdown (1e-13 in double).
   Result factorize(const Eigen::SparseMatrix<double>& M, double shift = 0, int shifted = 0,
                    bool single = false);
-  bool single() const { return single_factor_; }
-  // With a single-precision factor, in single precision.
+  bool single() const { return single_factor_; }  // the last factor is single precision
+  // The solve in the factor's precision.
   Eigen::VectorXd solve(const Eigen::VectorXd& b) const;
-  // The solve with a copy of the factor rounded to single precision, in single precision: for
-  // preconditioning (CG makes up the accuracy). The triangular solves are memory bound, and
-  // this reads half the bytes; the rounding costs CG 1-2% more iterations in the beat, 12% in
-  // problem 2. The factor and its inertia are the double-precision factorisation's.
+  // The solve in single precision: with the single-precision factor, or with a copy of the
+  // double-precision factor rounded, for preconditioning (CG makes up the accuracy). The
+  // triangular solves are memory bound, and this reads half the bytes; the rounding costs CG
+  // 1-2% more iterations in the beat, 12% in problem 2.
   Eigen::VectorXd solve_single(const Eigen::VectorXd& b) const;
 
   double factor_nonzeros() const { return lnz_; }  // of L, as CHOLMOD counts them

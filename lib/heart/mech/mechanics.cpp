@@ -306,6 +306,13 @@ bool StaticSolver::factorise(const BlockMatrix& K, double shift, NewtonReport& r
   ++report.factorisations;
   const Stopwatch start;
   bool positive = false;
+  if (form == Form::lu) {
+    ++report.lu_factorisations;
+    factor_ = Factor::none;
+    lu_.factorize(K.matrix());
+    report.factor_seconds += start.seconds();
+    return true;
+  }
   factor_ = Factor::condensed;
   if (form != Form::condensed && options_.saddle_point && K.has_patch_terms()) {
     const auto& M = K.saddle_point();
@@ -436,9 +443,10 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   // cannot refine is replaced by a more accurate one: the single-precision LDL' by the double,
   // that by the condensed tangent's Cholesky (which solves directly).
   auto factorise_and_solve = [&](double shift) {
-    if (!factorise(K, shift, report, precise ? Form::saddle_point : Form::preferred)) return false;
+    if (!factorise(K, shift, report, precise ? Form::saddle_point_double : Form::preferred))
+      return false;
     while (!solve_fresh(shift))
-      if (!factorise(K, shift, report, ldl_.single() ? Form::saddle_point : Form::condensed))
+      if (!factorise(K, shift, report, ldl_.single() ? Form::saddle_point_double : Form::condensed))
         return false;
     return true;
   };
@@ -476,12 +484,7 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
   }
   if (!done) {
     // Non-symmetric (open-face follower loads), or a shift did not help: LU.
-    ++report.factorisations;
-    ++report.lu_factorisations;
-    factor_ = Factor::none;
-    const Stopwatch lu_start;
-    lu_.factorize(K.matrix());
-    report.factor_seconds += lu_start.seconds();
+    factorise(K, 0, report, Form::lu);
     solve_with(lu_);
   }
   report.solve_seconds += start.seconds();

@@ -231,9 +231,10 @@ class StaticSolver {
 
   // Factorises the tangent plus shift I on the free dofs: false if that is not positive
   // definite. preferred: the saddle-point form where options_.saddle_point asks for it, in the
-  // precision options_ ask for; saddle_point: that form in double precision; else (or if the
-  // LDL' breaks down) the condensed tangent by Cholesky. Counted and timed in report.
-  enum class Form { preferred, saddle_point, condensed };
+  // precision options_ ask for; saddle_point_double: that form in double precision; condensed
+  // (or where the LDL' breaks down): the condensed tangent by Cholesky; lu: UMFPACK's LU
+  // (non-symmetric tangents; returns true). Counted and timed in report.
+  enum class Form { preferred, saddle_point_double, condensed, lu };
   bool factorise(const BlockMatrix& K, double shift, NewtonReport& report,
                  Form form = Form::preferred);
   Eigen::VectorXd factor_solve(const Eigen::VectorXd& b) const;  // by the last factor
