@@ -46,7 +46,8 @@ int Tool::run(int argc, char** argv, const std::function<void()>& body) {
   spdlog::set_level(quiet_ ? spdlog::level::warn
                            : (verbose_ ? spdlog::level::debug : spdlog::level::info));
   g_progress = !quiet_;
-  spdlog::debug("BLAS: {} ({} kernels)", blas_library(), blas_kernels());
+  if (spdlog::should_log(spdlog::level::debug))
+    spdlog::debug("BLAS: {} ({} kernels)", blas_library(), blas_kernels());
 
   try {
     body();

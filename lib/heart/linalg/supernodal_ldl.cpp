@@ -52,6 +52,23 @@ void trsm_right_lower_transposed(int m, int n, const float* L, int ldl, float* B
   strsm_("R", "L", "T", "N", &m, &n, &one, L, &ldl, B, &ldb);
 }
 
+// The BLAS 2 kernels of the solves, by precision.
+void trsv(const char* trans, int n, const double* L, int ld, double* x) {
+  dtrsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
+}
+void trsv(const char* trans, int n, const float* L, int ld, float* x) {
+  strsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
+}
+// y = alpha op(A) x + beta y
+void gemv(const char* trans, int m, int n, double alpha, const double* A, int ld, const double* x,
+          double beta, double* y) {
+  dgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
+}
+void gemv(const char* trans, int m, int n, float alpha, const float* A, int ld, const float* x,
+          float beta, float* y) {
+  sgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
+}
+
 }  // namespace
 
 template <>
@@ -446,27 +463,6 @@ void SupernodalLDL::factor_supernode(int s, Workspace<T>& w, Result& result) {
     }
   }
 }
-
-namespace {
-
-// The BLAS 2 kernels of the solves, by precision.
-void trsv(const char* trans, int n, const double* L, int ld, double* x) {
-  dtrsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
-}
-void trsv(const char* trans, int n, const float* L, int ld, float* x) {
-  strsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
-}
-// y = alpha op(A) x + beta y
-void gemv(const char* trans, int m, int n, double alpha, const double* A, int ld, const double* x,
-          double beta, double* y) {
-  dgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
-}
-void gemv(const char* trans, int m, int n, float alpha, const float* A, int ld, const float* x,
-          float beta, float* y) {
-  sgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
-}
-
-}  // namespace
 
 Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
   if (single_factor_) return solve_single(b);
