@@ -40,6 +40,16 @@ int main(int argc, char** argv) {
   app.add_option("--resample-frames", frames, "Sample at N evenly spaced frames over the period");
   app.add_option("--smooth-harmonics", harmonics, "Differentiate a Fourier fit of N harmonics");
   app.add_option("--reference", reference, "Reference (observed) curve CSV");
+  std::string frames_out;
+  double noise_pct = 0;
+  unsigned seed = 1;
+  app.add_option("--frames-out", frames_out,
+                 "Also write the curve sampled at the --resample-frames frames as volumes.csv "
+                 "(synthetic image data from a simulated beat)");
+  app.add_option("--noise", noise_pct,
+                 "With --frames-out: add Gaussian noise of this standard deviation (% of each "
+                 "frame's volume)");
+  app.add_option("--seed", seed, "Seed of --noise")->capture_default_str();
 
   return tool.run(argc, argv, [&] {
     using namespace heart;
@@ -91,12 +101,30 @@ int main(int argc, char** argv) {
       }
     }
     if (!present) fail_input("{}: no column V_LV_mL or V_RV_mL", input);
+    std::optional<io::Table> frame_table;
+    if (!frames_out.empty()) {
+      if (!frames || non_periodic)
+        fail_input("--frames-out needs --resample-frames N on a periodic curve");
+      if (!(noise_pct >= 0)) fail_input("--noise must be >= 0 (got {})", noise_pct);
+      std::vector<VentricleVolumes> sides;
+      std::optional<double> frame_period;
+      std::vector<double> t;
+      for (const std::string side : {"LV", "RV"}) {
+        if (!table.has("V_" + side + "_mL")) continue;
+        const Curve c = resample_frames(read_volume_curve(table, side, period, false), *frames);
+        sides.push_back({side, add_noise(c.v, noise_pct / 100, seed + sides.size())});
+        t = c.t;
+        frame_period = c.period;
+      }
+      frame_table = volume_table(t, frame_period, sides);
+    }
     for (std::size_t i = 0; i < row.size(); ++i) out.add(row_names[i], {row[i]});
     if (shift) out.add("time_shift_s", {*shift});
     for (const auto& [name, value] : errors) out.add(name, {value});
 
     cli::OutputFiles files;
     io::write_csv(files.add(output), out);
+    if (frame_table) io::write_csv(files.add(frames_out), *frame_table);
     files.commit();
   });
 }

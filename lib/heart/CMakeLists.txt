@@ -3,6 +3,12 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/heart/version.h)
 add_library(heart STATIC
   beat/beat.cpp
   beat/beat_parameters.cpp
+  calibrate/calibration.cpp
+  calibrate/design.cpp
+  calibrate/observation_vector.cpp
+  calibrate/parameter_space.cpp
+  calibrate/run_results.cpp
+  calibrate/unscented.cpp
   cli/output_files.cpp
   cli/progress.cpp
   cli/tool.cpp

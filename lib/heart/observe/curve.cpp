@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "heart/core/error.h"
 
@@ -91,6 +92,20 @@ Curve resample_frames(const Curve& c, int n) {
     const double t = c.t.front() + k * T / n;
     out.t.push_back(t);
     out.v.push_back(interpolate(c, t));
+  }
+  return out;
+}
+
+std::vector<double> add_noise(const std::vector<double>& v, double rel, unsigned seed) {
+  std::vector<double> out = v;
+  if (rel == 0) return out;
+  // A fixed generator and a hand-written Box-Muller: std::normal_distribution's output is
+  // not specified across standard libraries.
+  std::mt19937_64 rng(seed);
+  auto uniform = [&] { return (static_cast<double>(rng() >> 11) + 0.5) * 0x1.0p-53; };
+  for (double& x : out) {
+    const double g = std::sqrt(-2 * std::log(uniform())) * std::cos(2 * M_PI * uniform());
+    x += rel * std::abs(x) * g;
   }
   return out;
 }

@@ -28,6 +28,10 @@ double interpolate(const Curve& c, double t);
 // non-periodic curve the span t_last - t0), as image frames are.
 Curve resample_frames(const Curve& c, int n);
 
+// v with independent Gaussian noise of standard deviation rel * |v_i| added to each sample
+// (synthetic image data); deterministic for a seed.
+std::vector<double> add_noise(const std::vector<double>& v, double rel, unsigned seed);
+
 // Least-squares Fourier series with `harmonics` harmonics of a periodic curve.
 struct FourierSeries {
   double period = 1, mean = 0;

@@ -1,0 +1,24 @@
+#pragma once
+// What a run folder holds after its simulation: curves.csv when it succeeded; otherwise its
+// status file (the exit code Make recorded) and its log, whose last error line says why.
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "heart/io/csv.h"
+
+namespace heart::calibrate {
+
+struct RunOutcome {
+  std::filesystem::path folder;
+  std::optional<io::Table> curves;  // set when the run succeeded
+  std::string status;               // "ok", "failed (exit N): <last error line>", "missing"
+};
+
+RunOutcome run_outcome(const std::filesystem::path& run_folder);
+
+// InputError listing every run of `outcomes` that has no curves, with its status.
+void require_all_succeeded(const std::vector<RunOutcome>& outcomes, const std::string& what);
+
+}  // namespace heart::calibrate
