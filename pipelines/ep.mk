@@ -11,6 +11,12 @@ EPI_ANGLE ?= -70
 ENDO_ANGLE ?= 70
 ACTIVATE_ARGS ?=
 ONSETS := $(firstword $(wildcard $(P)/onsets.csv) $(P)/ep/default_onsets.csv)
+# $(call heart_fibres,MESH,SURFACES,OUT) and $(call heart_activate,FIBRED,SURFACES,OUT,SUMMARY)
+heart_fibres = $(BIN)/heart-fibres $(1) --surfaces $(2) --epi-angle $(EPI_ANGLE) \
+  --endo-angle $(ENDO_ANGLE) -o $(3)
+heart_activate = $(BIN)/heart-activate $(1) --onsets $(ONSETS) --surfaces $(2) \
+  --velocity $(CONDUCTION_VELOCITY) --anisotropy $(ANISOTROPY) --period $(PERIOD) \
+  $(ACTIVATE_ARGS) -o $(3) --summary $(4)
 .PHONY: fibres activation
 
 fibres: $(P)/ep/fibred.vtu
@@ -23,10 +29,7 @@ $(P)/ep/default_onsets.csv: | $(P)/ep
 	printf 'region,t_ms\nlv,0\nrv,0\n' > $@
 
 $(P)/ep/fibred.vtu: $(ED_MESH) $(ED_SURFACES) | $(P)/ep
-	$(BIN)/heart-fibres $(ED_MESH) --surfaces $(ED_SURFACES) --epi-angle $(EPI_ANGLE) \
-	  --endo-angle $(ENDO_ANGLE) -o $@
+	$(call heart_fibres,$(ED_MESH),$(ED_SURFACES),$@)
 
 $(P)/ep/activated.vtu $(P)/ep/activation.csv &: $(P)/ep/fibred.vtu $(ONSETS) $(ED_SURFACES)
-	$(BIN)/heart-activate $< --onsets $(ONSETS) --surfaces $(ED_SURFACES) \
-	  --velocity $(CONDUCTION_VELOCITY) --anisotropy $(ANISOTROPY) --period $(PERIOD) \
-	  $(ACTIVATE_ARGS) -o $(P)/ep/activated.vtu --summary $(P)/ep/activation.csv
+	$(call heart_activate,$<,$(ED_SURFACES),$(P)/ep/activated.vtu,$(P)/ep/activation.csv)

@@ -3,6 +3,8 @@
 #   $(P)/lv/frame_*.vt[kp], $(P)/rv/frame_*.vt[kp]                      (VOLUME_INPUT=surfaces)
 #   $(P)/series.pvd + $(P)/mesh/mesh.vtu, surfaces.vtp                  (VOLUME_INPUT=series)
 # -> $(P)/volumes/volumes.csv -> $(P)/volumes/observations.csv
+# or the patient's own table $(P)/volumes.csv (VOLUME_INPUT=table: frame,t_s,V_LV_mL,V_RV_mL
+# at the image frames, one beat; flows optional) -> $(P)/volumes/observations.csv
 
 ED_MESH ?= $(P)/mesh/mesh.vtu
 ED_SURFACES ?= $(P)/mesh/surfaces.vtp
@@ -23,8 +25,10 @@ VOLUME_ARGS := $(if $(LV_SURFACES),--lv $(LV_SURFACES)) $(if $(RV_SURFACES),--rv
 else ifeq ($(VOLUME_INPUT),series)
 VOLUME_DEPS := $(ED_MESH) $(ED_SURFACES) $(P)/series.pvd
 VOLUME_ARGS := --mesh $(ED_MESH) --surfaces $(ED_SURFACES) --series $(P)/series.pvd --period $(PERIOD)
+else ifeq ($(VOLUME_INPUT),table)
+VOLUMES := $(P)/volumes.csv
 else
-$(error VOLUME_INPUT=$(VOLUME_INPUT): expected fields, surfaces or series)
+$(error VOLUME_INPUT=$(VOLUME_INPUT): expected fields, surfaces, series or table)
 endif
 
 volumes: $(VOLUMES)
@@ -33,8 +37,14 @@ observations: $(OBSERVATIONS)
 $(P)/volumes:
 	mkdir -p $@
 
+ifeq ($(VOLUME_INPUT),table)
+$(VOLUMES):
+	@echo "$@: missing: VOLUME_INPUT=table expects the observed volume curve there" \
+	  "(frame,t_s,V_LV_mL,V_RV_mL at the image frames, one beat)" >&2; exit 2
+else
 $(VOLUMES): $(VOLUME_DEPS) | $(P)/volumes
 	$(BIN)/heart-volumes $(VOLUME_ARGS) -o $@
+endif
 
-$(OBSERVATIONS): $(VOLUMES)
+$(OBSERVATIONS): $(VOLUMES) | $(P)/volumes
 	$(BIN)/heart-observe $< --period $(PERIOD) -o $@

@@ -6,6 +6,7 @@
 
 #include "heart/beat/beat_parameters.h"
 #include "heart/calibrate/calibration.h"
+#include "heart/calibrate/run_results.h"
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
@@ -156,7 +157,7 @@ int main(int argc, char** argv) {
   std::string curves, errors_out, aligned_out;
   DataArgs verify_args;
   verify_args.observe = "LV.V_min,LV.q_max,LV.q_min";
-  e->add_option("curves", curves, "The verification run's curves.csv")->required();
+  e->add_option("curves", curves, "The verification run's folder or its curves.csv")->required();
   verify_args.add_to(e);
   e->add_option("-o,--output", errors_out, "errors.csv: observation,observed,simulated,error_pct")
       ->required();
@@ -214,8 +215,17 @@ int main(int argc, char** argv) {
           for (const auto& a : all) have = have || a.name() == k.name();
           if (!have) all.push_back(k);
         }
+    // A run folder (its curves.csv, or why it has none) or a curves file.
+    io::Table curves_table;
+    if (std::filesystem::is_directory(curves)) {
+      RunOutcome run = run_outcome(curves);
+      require_all_succeeded({run}, "the verification run");
+      curves_table = *run.curves;
+    } else {
+      curves_table = io::read_csv(curves);
+    }
     const SimulatedObservations sim =
-        simulated_values(io::read_csv(curves), data, all, !verify_args.no_shift);
+        simulated_values(curves_table, data, all, !verify_args.no_shift);
     const Eigen::VectorXd z_obs = observed_values(data, all);
     const Eigen::VectorXd err = relative_errors_pct(sim.z, z_obs);
     io::Table t;
