@@ -4,10 +4,12 @@ add_library(heart STATIC
   beat/beat.cpp
   beat/beat_parameters.cpp
   calibrate/calibration.cpp
+  calibrate/collect.cpp
   calibrate/design.cpp
   calibrate/observation_vector.cpp
   calibrate/parameter_space.cpp
   calibrate/run_results.cpp
+  calibrate/sensitivity.cpp
   calibrate/unscented.cpp
   cli/output_files.cpp
   cli/progress.cpp
@@ -54,6 +56,8 @@ add_library(heart STATIC
   phantom/benchmarks.cpp
   phantom/biventricular.cpp
   phantom/ellipsoid.cpp
+  report/gnuplot.cpp
+  report/sweep_figures.cpp
 )
 # CGAL in its own small library: its headers are slow to compile and want -frounding-math.
 add_library(heart_cgal STATIC mesh/image_mesher.cpp)

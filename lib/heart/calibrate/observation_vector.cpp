@@ -118,6 +118,22 @@ ObservedCurves read_observed(const std::filesystem::path& path, std::optional<do
   return d;
 }
 
+ObservedCurves frame_grid(double period, int frames) {
+  if (frames < 3) fail_input("{} frames: at least 3 are needed", frames);
+  ObservedCurves d;
+  d.source = "the frame grid";
+  d.period = period;
+  for (int k = 0; k < frames; ++k) d.t.push_back(period * k / frames);
+  return d;
+}
+
+std::vector<ObservationKey> all_observation_keys() {
+  std::vector<ObservationKey> keys;
+  for (const char* side : {"LV", "RV"})
+    for (const char* q : kQuantities) keys.push_back({side, q});
+  return keys;
+}
+
 Eigen::VectorXd observed_values(const ObservedCurves& data,
                                 const std::vector<ObservationKey>& keys) {
   const auto sides = sides_of(keys);

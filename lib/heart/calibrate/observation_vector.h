@@ -44,6 +44,13 @@ struct ObservedCurves {
 ObservedCurves read_observed(const std::filesystem::path& path, std::optional<double> period,
                              std::optional<int> harmonics);
 
+// No data, only its frames: n frames over one period from t = 0 (a sweep's runs are sampled
+// as images would be, without a time shift).
+ObservedCurves frame_grid(double period, int frames);
+
+// Every observation of both ventricles (V_min, q_max, q_min, EDV, ESV, EF, P_max).
+std::vector<ObservationKey> all_observation_keys();
+
 Eigen::VectorXd observed_values(const ObservedCurves& data,
                                 const std::vector<ObservationKey>& keys);
 

@@ -39,6 +39,8 @@ RunOutcome run_outcome(const std::filesystem::path& run_folder) {
   r.status = "failed (exit " + code + ")";
   const std::string why = last_error_line(run_folder / "log");
   if (!why.empty()) r.status += ": " + why;
+  for (char& ch : r.status)  // one CSV cell
+    if (ch == ',' || ch == '"' || ch == '\r') ch = ';';
   return r;
 }
 

@@ -1,0 +1,65 @@
+#include "heart/calibrate/collect.h"
+
+#include <cmath>
+#include <limits>
+
+#include "heart/calibrate/run_results.h"
+#include "heart/core/error.h"
+
+namespace heart::calibrate {
+
+Collected collect_runs(const std::filesystem::path& folder, const Study& study) {
+  Collected c;
+  c.keys = all_observation_keys();
+  const int frames = static_cast<int>(std::lround(study.base.si("beat.frames")));
+  const ObservedCurves grid = frame_grid(study.base.si("beat.period"), frames > 0 ? frames : 30);
+  const auto m = static_cast<Eigen::Index>(c.keys.size());
+  c.Z = Eigen::MatrixXd::Constant(m, Eigen::Index(study.runs.size()),
+                                  std::numeric_limits<double>::quiet_NaN());
+  std::vector<std::string> status;
+  for (std::size_t j = 0; j < study.runs.size(); ++j) {
+    const RunOutcome o = run_outcome(folder / run_name(j));
+    c.status.push_back(o.status);
+    if (!o.curves) {
+      ++c.failed;
+      continue;
+    }
+    c.Z.col(Eigen::Index(j)) = simulated_values(*o.curves, grid, c.keys, false).z;
+  }
+  std::vector<std::string> rows(study.runs.size());
+  c.table.set_columns([&] {
+    std::vector<std::string> cols = {"run", "status"};
+    for (const auto& k : c.keys) cols.push_back(k.column());
+    return cols;
+  }());
+  for (std::size_t j = 0; j < study.runs.size(); ++j) {
+    std::vector<std::string> cells = {std::to_string(j), c.status[j]};
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const double z = c.Z(i, Eigen::Index(j));
+      cells.push_back(std::isfinite(z) ? io::format_number(z) : "");
+    }
+    c.table.add_row(cells);
+  }
+  return c;
+}
+
+Collected read_collected(const std::filesystem::path& path) {
+  Collected c;
+  c.table = io::read_csv(path);
+  c.keys = all_observation_keys();
+  c.status = c.table.text("status");
+  const auto runs = static_cast<Eigen::Index>(c.status.size());
+  c.Z.resize(static_cast<Eigen::Index>(c.keys.size()), runs);
+  for (std::size_t i = 0; i < c.keys.size(); ++i) {
+    const auto& cells = c.table.text(c.keys[i].column());
+    for (Eigen::Index j = 0; j < runs; ++j) {
+      const std::string& cell = cells[std::size_t(j)];
+      c.Z(Eigen::Index(i), j) =
+          cell.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(cell);
+    }
+  }
+  for (const auto& s : c.status) c.failed += s != "ok";
+  return c;
+}
+
+}  // namespace heart::calibrate
