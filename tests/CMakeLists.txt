@@ -24,14 +24,17 @@ heart_test(test_observe observe/test_curve.cpp observe/test_observations.cpp)
 heart_test(test_linalg linalg/test_sparse_cholesky.cpp linalg/test_supernodal_ldl.cpp)
 heart_test(test_phantom phantom/test_phantom.cpp)
 heart_test(test_beat beat/test_beat.cpp)
+heart_test(test_calibrate calibrate/test_unscented.cpp calibrate/test_design.cpp
+           calibrate/test_observation_vector.cpp)
 heart_test(test_circulation circulation/test_circulation.cpp)
 heart_test(test_ep ep/test_eikonal.cpp)
 heart_test(test_fibres fibres/test_fibres.cpp)
 add_dependencies(test_fibres heart-phantom heart-mesh)
 heart_test(test_tools tools/test_heart_volumes.cpp tools/test_heart_observe.cpp
-           tools/test_heart_mesh.cpp tools/test_heart_activate.cpp tools/test_heart_simulate.cpp)
+           tools/test_heart_mesh.cpp tools/test_heart_activate.cpp tools/test_heart_simulate.cpp
+           tools/test_heart_ut.cpp)
 add_dependencies(test_tools heart-volumes heart-observe heart-phantom heart-mesh heart-activate
-                 heart-simulate)
+                 heart-simulate heart-fibres heart-ut heart-sweep)
 heart_test(test_mech mech/test_material.cpp mech/test_solid.cpp mech/test_static_problem.cpp
            mech/test_block_matrix.cpp
            mech/test_dynamics.cpp mech/test_bcs.cpp)

@@ -21,7 +21,9 @@ namespace heart::beat {
 //    kick to about 12 mmHg, RA 2-5 mmHg, aortic diastolic 80 mmHg, pulmonary 10 mmHg);
 //  - valve conductances: near-ideal valves (1 L/s per kPa), K_iso four orders smaller so that
 //    the isovolumetric phases change the volume by well under 1 mL (Chapelle et al. 2012
-//    relax the isovolumetric constraint in the same way);
+//    relax the isovolumetric constraint in the same way); the paper's 16 parameters include
+//    K_iso_C and K_iso_R without a Table 1 range: heartcal sweeps them a decade either side
+//    of the default (0.01-1 mL/s/kPa);
 //  - tissue density 1060 kg/m^3; matrix viscosity 0.1 kPa s (Kelvin-Voigt on the Green-Lagrange
 //    strain, the form of Sainte-Marie et al. 2006's viscous term, at a small value that damps
 //    without slowing the beat).
@@ -61,8 +63,8 @@ const io::ParameterSchema& beat_schema() {
        "pericardial contact penalty per unit area (0: no pericardium)"},
       {"valves.K_at", "mL/s/kPa", 1000, 1, 1e6, "atrio-ventricular valve conductance"},
       {"valves.K_ar", "mL/s/kPa", 1000, 1, 1e6, "arterial valve conductance"},
-      {"valves.K_iso_C", "mL/s/kPa", 0.1, 1e-4, 100, "isovolumetric contraction leak"},
-      {"valves.K_iso_R", "mL/s/kPa", 0.1, 1e-4, 100, "isovolumetric relaxation leak"},
+      {"valves.K_iso_C", "mL/s/kPa", 0.1, 1e-4, 100, "isovolumetric contraction leak", 0.01, 1},
+      {"valves.K_iso_R", "mL/s/kPa", 0.1, 1e-4, 100, "isovolumetric relaxation leak", 0.01, 1},
       {"atrium.t_up", "1", 0.78, 0, 1, "atrial kick rise, fraction of the period"},
       {"atrium.t_down", "1", 0.90, 0, 1, "atrial kick fall, fraction of the period"},
       {"atrium.width", "1", 0.015, 1e-4, 0.2, "atrial sigmoid width, fraction of the period"},

@@ -16,7 +16,6 @@ Collected collect_runs(const std::filesystem::path& folder, const Study& study) 
   const auto m = static_cast<Eigen::Index>(c.keys.size());
   c.Z = Eigen::MatrixXd::Constant(m, Eigen::Index(study.runs.size()),
                                   std::numeric_limits<double>::quiet_NaN());
-  std::vector<std::string> status;
   for (std::size_t j = 0; j < study.runs.size(); ++j) {
     const RunOutcome o = run_outcome(folder / run_name(j));
     c.status.push_back(o.status);
@@ -24,7 +23,20 @@ Collected collect_runs(const std::filesystem::path& folder, const Study& study) 
       ++c.failed;
       continue;
     }
-    c.Z.col(Eigen::Index(j)) = simulated_values(*o.curves, grid, c.keys, false).z;
+    // The quantities the run's curves carry (a table without pressures has no P_max).
+    std::vector<ObservationKey> present;
+    std::vector<Eigen::Index> rows;
+    for (std::size_t k = 0; k < c.keys.size(); ++k) {
+      const auto& key = c.keys[k];
+      if (!o.curves->has("V_" + key.ventricle + "_mL")) continue;
+      if (key.quantity == "P_max" && !o.curves->has("P_" + key.ventricle + "_kPa")) continue;
+      present.push_back(key);
+      rows.push_back(Eigen::Index(k));
+    }
+    if (present.empty()) continue;
+    const Eigen::VectorXd z = simulated_values(*o.curves, grid, present, false).z;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+      c.Z(rows[k], Eigen::Index(j)) = z[Eigen::Index(k)];
   }
   std::vector<std::string> rows(study.runs.size());
   c.table.set_columns([&] {

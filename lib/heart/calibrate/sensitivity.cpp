@@ -13,7 +13,8 @@ std::vector<OatSensitivity> oat_sensitivities(const Study& s, const Eigen::Matri
   if (s.kind != "oat")
     fail_input("one-at-a-time sensitivities need an oat design (got {})", s.kind);
   const Eigen::VectorXd z0 = Z.col(0);
-  if (!z0.allFinite()) fail_input("the base run (run 0) failed: no sensitivities about it");
+  if (!z0.array().isFinite().any())
+    fail_input("the base run (run 0) failed: no sensitivities about it");
   const Eigen::VectorXd t0 = s.runs[0].theta;
   std::vector<OatSensitivity> out;
   for (std::size_t i = 0; i < s.space.size(); ++i) {
@@ -23,6 +24,7 @@ std::vector<OatSensitivity> oat_sensitivities(const Study& s, const Eigen::Matri
     const double x0 = v.to_x(t0[ii]);
     const double dlnx_dtheta = v.transform == Transform::log ? 1 : (x0 != 0 ? 1 / x0 : 0);
     for (Eigen::Index j = 0; j < Z.rows(); ++j) {
+      if (!std::isfinite(z0[j])) continue;  // a quantity the runs do not carry
       std::vector<double> dt, dlz;
       double lo = z0[j], hi = z0[j];
       for (std::size_t r = 0; r < s.runs.size(); ++r) {

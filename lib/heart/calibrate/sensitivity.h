@@ -28,7 +28,8 @@ struct OatSensitivity {
   int levels_used = 0;
 };
 
-// Z: m x runs (NaN for a failed run, which is left out with its level).
+// Z: m x runs (NaN for a failed run, which is left out with its level; an observation the
+// base run lacks is left out).
 std::vector<OatSensitivity> oat_sensitivities(const Study& s, const Eigen::MatrixXd& Z);
 
 struct SvdAnalysis {
