@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(GTest REQUIRED)
 

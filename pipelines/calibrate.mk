@@ -80,15 +80,20 @@ $(CAL)/ut%/update.yaml: $(CAL)/ut%/design.csv $(OBSERVED) $$(addsuffix /status,$
 	$(BIN)/heart-ut update $(CAL)/ut$* --observed $(OBSERVED) --observe $(OBSERVE) \
 	  --form $(UT_FORM) --noise $(UT_NOISE) --tol $(UT_TOL) $(UT_ARGS)
 
-# The iterations, one make each (design, then its runs side by side), until an iteration's
-# centre run matches to UT_TOL or UT_ITERATIONS are done; X_new of the last one is the result.
+# The iterations, one make each (design, then its runs side by side). From the second on, the
+# centre run (the last X_new) goes first: when it matches to UT_TOL the calibration stops there
+# without the other 2n runs. Otherwise the update, until UT_ITERATIONS are done.
+UT_CHECK = $(BIN)/heart-ut check $(1) --observed $(OBSERVED) --observe $(OBSERVE) --tol $(UT_TOL) -q
+SUBMAKE = $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P)
 $(CAL)/calibrated.yaml: $(PARAMS) $(OBSERVED) $(SIGMA_MESH) $(SIGMA_SURFACES) | $(CAL)
 	@k=1; while :; do \
-	  $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P) $(CAL)/ut$$k/design.csv && \
-	  $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P) $(CAL)/ut$$k/update.yaml || exit 1; \
-	  if grep -q '^converged: true' $(CAL)/ut$$k/update.yaml || [ $$k -ge $(UT_ITERATIONS) ]; then break; fi; \
+	  d=$(CAL)/ut$$k; $(SUBMAKE) $$d/design.csv || exit 1; \
+	  if [ $$k -gt 1 ]; then $(SUBMAKE) $$d/runs/000/status || exit 1; \
+	    if [ "$$($(call UT_CHECK,$$d))" = converged ]; then final=$$d/base.yaml; break; fi; fi; \
+	  $(SUBMAKE) $$d/update.yaml || exit 1; final=$$d/params_new.yaml; \
+	  if grep -q '^converged: true' $$d/update.yaml || [ $$k -ge $(UT_ITERATIONS) ]; then break; fi; \
 	  k=$$((k + 1)); done; \
-	  cp $(CAL)/ut$$k/params_new.yaml $@.tmp && mv $@.tmp $@ && echo "calibrated: $(CAL)/ut$$k/params_new.yaml"
+	  cp $$final $@.tmp && mv $@.tmp $@ && echo "calibrated: $$final"
 
 $(CAL)/params.yaml: $(CAL)/calibrated.yaml
 	cp $< $@.tmp && mv $@.tmp $@

@@ -67,10 +67,11 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
   for (int v = 0; v < s.ventricles; ++v)
     spdlog::info(
         "{}: EDV {:.2f} mL, ESV {:.2f} mL, EF {:.1f}%, peak pressure {:.2f} kPa ({:.0f} "
-        "mmHg), stroke work {:.3f} J, power {:.2f} W; end volume {:+.2f}% of EDV",
+        "mmHg), ejection {:.0f} ms, stroke work {:.3f} J, power {:.2f} W; end volume {:+.2f}% "
+        "of EDV",
         names[v], s.EDV[v] / units::mL, s.ESV[v] / units::mL, 100 * s.EF[v],
-        s.peak_P[v] / units::kPa, s.peak_P[v] / units::mmHg, s.stroke_work[v], s.power[v],
-        100 * s.volume_return[v]);
+        s.peak_P[v] / units::kPa, s.peak_P[v] / units::mmHg, 1e3 * s.ejection_time[v],
+        s.stroke_work[v], s.power[v], 100 * s.volume_return[v]);
   const beat::EnergyBalance& e = s.energy;
   spdlog::info(
       "energy over the beat: pressure work {:.4f} J + active work {:.4f} J = stored {:+.4f} J + "

@@ -153,6 +153,17 @@ int main(int argc, char** argv) {
                 "X_new as a complete parameter file (default: "
                 "STUDY/params_new.yaml)");
 
+  auto* c =
+      app.add_subcommand("check",
+                         "Whether a study's centre run (the last X_new) already matches: prints "
+                         "'converged' or 'not converged' on stdout");
+  std::string check_dir;
+  double check_tol = 0.5;
+  DataArgs check_args;
+  c->add_option("study", check_dir, "Study folder whose runs/000 has run")->required();
+  check_args.add_to(c);
+  c->add_option("--tol", check_tol, "Tolerance, % of each observation")->capture_default_str();
+
   auto* e = app.add_subcommand("errors", "A verification run's errors against the data");
   std::string curves, errors_out, aligned_out;
   DataArgs verify_args;
@@ -168,6 +179,20 @@ int main(int argc, char** argv) {
     if (s->parsed())
       return sigma(params, keys, space_file, previous, observed_for_sigma, ut, out_dir);
     const auto& schema = beat::beat_schema();
+    if (c->parsed()) {
+      const auto obs_keys = parse_observation_keys(check_args.observe);
+      const ObservedCurves data = check_args.data();
+      RunOutcome centre = run_outcome(std::filesystem::path(check_dir) / run_name(0));
+      require_all_succeeded({centre}, "the centre run");
+      const Eigen::VectorXd err = relative_errors_pct(
+          simulated_values(*centre.curves, data, obs_keys, !check_args.no_shift).z,
+          observed_values(data, obs_keys));
+      for (std::size_t i = 0; i < obs_keys.size(); ++i)
+        spdlog::info("{}: centre run {:+.3f}%", obs_keys[i].name(), err[Eigen::Index(i)]);
+      const bool ok = err.cwiseAbs().maxCoeff() <= check_tol;
+      fmt::print("{}\n", ok ? "converged" : "not converged");
+      return;
+    }
     if (u->parsed()) {
       const Study study = read_study(study_dir, schema);
       const auto obs_keys = parse_observation_keys(data_args.observe);

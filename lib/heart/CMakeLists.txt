@@ -7,6 +7,7 @@ add_library(heart STATIC
   calibrate/collect.cpp
   calibrate/design.cpp
   calibrate/observation_vector.cpp
+  calibrate/optimiser.cpp
   calibrate/parameter_space.cpp
   calibrate/run_results.cpp
   calibrate/sensitivity.cpp
@@ -71,5 +72,5 @@ target_include_directories(heart PUBLIC
 target_link_libraries(heart PUBLIC
   heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD SuiteSparse::UMFPACK
   ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
-  yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt Threads::Threads)
+  yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt Threads::Threads NLopt::nlopt)
 vtk_module_autoinit(TARGETS heart MODULES ${VTK_LIBRARIES})

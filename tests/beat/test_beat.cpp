@@ -162,6 +162,7 @@ TEST(Beat, PassiveFillingReachesTheStaticSolution) {
        std::vector<std::pair<std::string, double>>{{"beat.frames", frames},
                                                    {"active.sigma0", 0},
                                                    {"active.k0", 0},
+                                                   {"active.mu", 0},  // no contractile damping
                                                    {"boundary.k_b", 1e11},  // 1e5 kPa/mm
                                                    {"boundary.pericardium_stiffness", 0},
                                                    {"atrium.t_up", 0.3},

@@ -169,8 +169,9 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
 
 TEST(HeartSimulate, PhantomBeatIsPhysiological) {
   // The sample patient's pipeline on the phantom at about 20k tetrahedra, one default beat:
-  // DESIGN.md's physiology, all four phases in order in both ventricles. Regression bounds
-  // around the measured beat (LV EF 54.9%, peak 17.26 kPa; RV EF 49.1%, 4.08 kPa).
+  // DESIGN.md's physiology, all four phases in order in both ventricles, an ejection of
+  // 250-350 ms at a peak flow of 300-700 mL/s at 30 frames. Measured: LV EF 56.5%, peak
+  // 15.74 kPa, ejection 264 ms, 672 mL/s; RV EF 50.8%, 3.23 kPa.
   const fs::path d = test::temp_dir();
   const std::string ds = d.string();
   auto run = [](const char* tool, const std::string& args) {
@@ -206,13 +207,25 @@ TEST(HeartSimulate, PhantomBeatIsPhysiological) {
   EXPECT_LT(q["power_LV_W"], 2);
   EXPECT_LT(std::abs(q["volume_return_LV"]), 0.03);
   EXPECT_LT(std::abs(q["volume_return_RV"]), 0.03);
+  for (const char* v : {"LV", "RV"}) {
+    EXPECT_GT(q[fmt::format("ejection_time_{}_s", v)], 0.25) << v;
+    EXPECT_LT(q[fmt::format("ejection_time_{}_s", v)], 0.35) << v;
+  }
+  run("heart-observe",
+      fmt::format("-q {0}/c.csv --period 0.93 --resample-frames 30 -o {0}/o.csv", ds));
+  const io::Table o = io::read_csv(d / "o.csv");
+  EXPECT_GT(o.numbers("LV_q_max_mL_s")[0], 300);
+  EXPECT_LT(o.numbers("LV_q_max_mL_s")[0], 700);
   const io::Table c = io::read_csv(d / "c.csv");
   for (const char* col : {"phase_LV", "phase_RV"}) {
     std::vector<std::string> seq;
     for (const auto& p : c.text(col))
       if (seq.empty() || seq.back() != p) seq.push_back(p);
-    const std::vector<std::string> expected = {"iso_contraction", "ejection", "iso_relaxation",
-                                               "filling", "iso_contraction"};
+    // The inflow valve closes when the contraction starts: at the end of the beat, or with the
+    // next beat's first step (the LV of the default beat).
+    std::vector<std::string> expected = {"iso_contraction", "ejection", "iso_relaxation", "filling",
+                                         "iso_contraction"};
+    if (seq.size() == 4) expected.pop_back();
     EXPECT_EQ(seq, expected) << col;
   }
 }

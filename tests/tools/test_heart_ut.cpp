@@ -174,10 +174,11 @@ TEST(HeartSweep, CollectListsFailedRunsAndAnalyseRanks) {
   }
 }
 
-// The phantom at about 5k cells, its beat with parameters away from the defaults as the data,
-// one UT iteration of the paper's X4 through Makefile.pipeline, and the verification run: every
-// observation within 1% (measured -0.01, +0.74, +0.04%).
-TEST(CalibratePipeline, RecoversSyntheticObservationsInOneIteration) {
+// The phantom at about 5k cells, its beat with parameters 21-29% away from the defaults as the
+// data, the paper's X4 calibrated through Makefile.pipeline and the verification run: every
+// observation within 1% after two iterations (measured: X0 +4.66, -15.53, +10.56%; after one
+// iteration +0.28, +0.12, +2.05%; after two +0.005, +0.20, +0.25%).
+TEST(CalibratePipeline, RecoversSyntheticObservationsInTwoIterations) {
   const fs::path p = test::temp_dir() / "patient";
   fs::create_directories(p);
   const std::string make = fmt::format("make -s -j2 -f {}/Makefile.pipeline BIN={} P={} ",
@@ -185,7 +186,7 @@ TEST(CalibratePipeline, RecoversSyntheticObservationsInOneIteration) {
   const std::string tools = HEART_TOOLS_DIR;
   ASSERT_EQ(test::run_tool("heart-phantom", "-o " + (p / "labels.mha").string()).exit_code, 0);
   ASSERT_EQ(std::system((make + "MESH_CELLS=5000 activation > /dev/null 2>&1").c_str()), 0);
-  std::ofstream(p / "truth.yaml") << "active:\n  sigma0: 8.5 MPa\n  mu: 0.22 MPa.s\n"
+  std::ofstream(p / "truth.yaml") << "active:\n  sigma0: 8.5 MPa\n  mu: 0.38 MPa.s\n"
                                   << "passive:\n  K: 10 MPa\nlv:\n  R_p: 90 MPa.m^-3.s\n";
   const std::string truth = p.string() + "/truth";
   ASSERT_EQ(test::run_tool("heart-simulate", "-q --mesh " + p.string() + "/ep/activated.vtu " +
@@ -201,10 +202,10 @@ TEST(CalibratePipeline, RecoversSyntheticObservationsInOneIteration) {
                                           p.string() + "/volumes.csv -o " + truth + "_obs.csv")
           .exit_code,
       0);
-  const int rc =
-      std::system((make + "MESH_CELLS=5000 VOLUME_INPUT=table UT_ITERATIONS=1 calibrate > " +
-                   (p / "make.log").string() + " 2>&1")
-                      .c_str());
+  const int rc = std::system(
+      (make + "MESH_CELLS=5000 VOLUME_INPUT=table UT_ITERATIONS=2 UT_TOL=1 calibrate > " +
+       (p / "make.log").string() + " 2>&1")
+          .c_str());
   ASSERT_EQ(rc, 0) << test::read_text(p / "make.log");
   const io::Table e = io::read_csv(p / "calibration/errors.csv");
   const auto& name = e.text("observation");
@@ -214,10 +215,11 @@ TEST(CalibratePipeline, RecoversSyntheticObservationsInOneIteration) {
     }
   for (const char* f :
        {"calibration/params.yaml", "calibration/curves.csv", "calibration/ut1/update.csv",
-        "calibration/ut1/posterior_correlation.csv", "calibration/verify/log"})
+        "calibration/ut2/posterior_correlation.csv", "calibration/verify/log"})
     EXPECT_TRUE(fs::exists(p / f)) << f;
   // Rerunning make finds everything up to date: no run is redone.
   EXPECT_EQ(std::system(
-                (make + "MESH_CELLS=5000 VOLUME_INPUT=table UT_ITERATIONS=1 -q calibrate").c_str()),
+                (make + "MESH_CELLS=5000 VOLUME_INPUT=table UT_ITERATIONS=2 UT_TOL=1 -q calibrate")
+                    .c_str()),
             0);
 }

@@ -237,6 +237,7 @@ std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s) {
                              {"ESV_" + n + "_mL", s.ESV[v] / units::mL},
                              {"EF_" + n, s.EF[v]},
                              {"peak_P_" + n + "_kPa", s.peak_P[v] / units::kPa},
+                             {"ejection_time_" + n + "_s", s.ejection_time[v]},
                              {"stroke_work_" + n + "_J", s.stroke_work[v]},
                              {"power_" + n + "_W", s.power[v]},
                              {"volume_return_" + n, s.volume_return[v]}});
@@ -389,6 +390,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   // Per beat: EDV (start), ESV, peak pressure, PV area.
   struct BeatFigures {
     double EDV[2], ESV[2], peak[2], work[2];
+    double ejection_start[2], ejection_time[2];  // s; the start is < 0 while the valve is shut
   };
   std::vector<BeatFigures> beats;
   std::vector<double> e1d = solid.fibre_strains(x), sigma(nc, 0.0);  // relaxed: no stress
@@ -396,7 +398,11 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   auto start_beat = [&]() {
     sum.energy = {};
     BeatFigures b{};
-    for (int v = 0; v < nv; ++v) b.EDV[v] = b.ESV[v] = V[v], b.peak[v] = P[v], b.work[v] = 0;
+    for (int v = 0; v < nv; ++v) {
+      b.EDV[v] = b.ESV[v] = V[v], b.peak[v] = P[v], b.work[v] = 0;
+      b.ejection_time[v] = 0;
+      b.ejection_start[v] = state[v].phase == Phase::ejection ? 0 : -1;
+    }
     beats.push_back(b);
   };
   start_beat();
@@ -454,6 +460,13 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
                      v == 0 ? "LV" : "RV", circulation::phase_name(state[v].phase),
                      threshold / units::kPa);
         sum.events.push_back(e);
+        BeatFigures& f = beats.back();
+        const double te = t_in_beat - dt + theta * dt;
+        if (state[v].phase == Phase::ejection) f.ejection_start[v] = te;
+        if (before == Phase::ejection && f.ejection_start[v] >= 0) {
+          f.ejection_time[v] += te - f.ejection_start[v];
+          f.ejection_start[v] = -1;
+        }
       }
       BeatFigures& b = beats.back();
       b.work[v] += 0.5 * (P[v] + Pn) * (V[v] - V1);  // -(integral of P dV) over the loop
@@ -505,6 +518,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
     sum.stroke_work[v] = last.work[v];
     sum.power[v] = last.work[v] / period;
     sum.volume_return[v] = (V[v] - last.EDV[v]) / last.EDV[v];
+    sum.ejection_time[v] = last.ejection_time[v];
   }
   if (beats.size() > 1) {
     const BeatFigures& prev = beats[beats.size() - 2];

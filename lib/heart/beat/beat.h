@@ -66,6 +66,7 @@ struct BeatSummary {
   double peak_P[2] = {0, 0};                                // Pa
   double stroke_work[2] = {0, 0};                           // J (PV loop area)
   double power[2] = {0, 0};                                 // W
+  double ejection_time[2] = {0, 0};  // s, the outflow valve open (events located in the step)
   // The end-of-beat volume against the end-diastolic one, (V_end - EDV) / EDV.
   double volume_return[2] = {0, 0};
   // Beat-to-beat change of EDV and ESV (relative), from the second beat on.

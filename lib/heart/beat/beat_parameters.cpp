@@ -7,10 +7,15 @@
 namespace heart::beat {
 
 // Sources of the defaults:
-//  - active and passive: the paper's X0 and Table 1 (sigma0 7 MPa, k0 6, E_s 10, mu 0.28 MPa s,
+//  - active and passive: the paper's X0 and Table 1 (sigma0 7 MPa, k0 6, E_s 10 MPa,
 //    K 13 MPa; c1 = c2 = 7 kPa, Table 1's lower end), with the stress scale, the Starling
 //    lengths, c1, c2 and the LV R_p and Z_c chosen together once so that the bundled phantom's
 //    default beat is physiological (DESIGN.md's criteria), all within Table 1's ranges;
+//  - k_ATP 5 /s (the paper's X0 had 10) and mu 0.5 MPa s (0.28), with the stress scale 0.07
+//    (0.06): with the paper's rates the active stress rose in ~40 ms and the phantom ejected
+//    75 mL in about 100 ms at 900-1,000 mL/s, then sat at its ESV for 200 ms. A grid over the
+//    stress scale, k_ATP and mu on the 20k phantom (docs/beat.md) gave these: LV EF 56.5%,
+//    peak 15.7 kPa, ejection 264 ms, peak ejection flow 672 mL/s at 30 frames;
 //  - the Windkessels' asymptotic pressures P_ve (6.5 and 1 kPa) so that the beat is nearly
 //    periodic from the start: over three beats the end-diastolic arterial pressures go 10.5,
 //    10.24, 10.20, 10.19 kPa (aortic) and 1.40, 1.48, 1.53, 1.55 kPa (pulmonary) on the 10k
@@ -34,15 +39,15 @@ const io::ParameterSchema& beat_schema() {
       {"beat.frames", "1", 30, 0, 1000,
        "image frames per beat; dt = period / (4 frames), or period / 120 when 0"},
       {"beat.steps_per_frame", "1", 4, 1, 100, "time steps per image frame"},
-      {"active.stress_scale", "1", 0.06, 1e-4, 1,
+      {"active.stress_scale", "1", 0.07, 1e-4, 1,
        "multiplies sigma0, k0 and mu (see the schema's header)"},
       {"active.sigma0", "MPa", 7, 0, 100, "maximal active stress", 4, 10},
       {"active.k0", "MPa", 6, 0, 100, "maximal active stiffness", 3, 9},
-      {"active.k_ATP", "1/s", 10, 0.1, 1000, "myosin ATPase rate (contraction)", 5, 20},
+      {"active.k_ATP", "1/s", 5, 0.1, 1000, "myosin ATPase rate (contraction)", 5, 20},
       {"active.k_RS", "1/s", 20, 0.1, 1000, "calcium re-uptake rate (relaxation)", 5, 60},
       {"active.E_s", "MPa", 10, 0.01, 1000, "series elastic modulus", 3, 15},
       {"active.alpha", "1", 0.5, 0, 10, "cross-bridge release by the contraction rate", 0, 0.8},
-      {"active.mu", "MPa.s", 0.28, 0, 100, "viscosity of the contractile element", 0.07, 0.6},
+      {"active.mu", "MPa.s", 0.5, 0, 100, "viscosity of the contractile element", 0.07, 0.6},
       {"active.l_ref", "um", 2.2, 1.0, 3.0, "sarcomere length at end-diastole (Starling)"},
       {"active.l_min", "um", 1.4, 0.5, 3.0, "sarcomere length with no overlap (n0 = 0)"},
       {"active.l_max", "um", 2.3, 0.5, 4.0, "sarcomere length of full overlap (n0 = 1)"},

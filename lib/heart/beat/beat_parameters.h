@@ -7,9 +7,10 @@
 // were tuned on plain, locking tetrahedra, which are far stiffer than the tissue they stand
 // for, and are far too strong for a locking-free solid. heartcal keeps the paper's names,
 // values and ranges and multiplies sigma0, k0 and mu by active.stress_scale. Its default,
-// 0.06, was chosen once so that the default parameters give a physiological beat on the
-// bundled phantom (LV EF 54.9%, peak LV pressure 17.3 kPa on its 20k-tetrahedra mesh): sigma0 =
-// 7 MPa then acts as 420 kPa. E_s is not scaled: it stays large against the active stress, so
+// 0.07, was chosen with k_ATP and mu so that the default parameters give a physiological beat
+// on the bundled phantom, ejection time and peak flow included (LV EF 56.5%, peak LV pressure
+// 15.7 kPa, ejection 264 ms, 672 mL/s at 30 frames on its 20k-tetrahedra mesh): sigma0 =
+// 7 MPa then acts as 490 kPa. E_s is not scaled: it stays large against the active stress, so
 // that the series element is stiff, as the paper's model intends. With --plain-p1 and a scale of 1
 // the paper's setting is reproduced literally.
 #include "heart/circulation/ventricle_flow.h"

@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 
+#include <algorithm>
 #include <cmath>
 
 #include "heart/core/error.h"
@@ -78,7 +79,20 @@ SvdAnalysis svd_analysis(const Study& s, const Eigen::MatrixXd& Z, double rank_t
     a.total_effect[k] = a.S.row(perm[k]).norm();
     if (k < R.rows()) a.independent_effect[k] = std::abs(R(k, k));
   }
+  // Past the rank of S (at most the number of observations) the pivots carry nothing
+  // independent: rank those parameters by their total effect instead.
   const double top = a.independent_effect.size() ? a.independent_effect[0] : 0;
+  Eigen::Index rank = 0;
+  while (rank < n && a.independent_effect[rank] > 1e-9 * top) ++rank;
+  std::vector<Eigen::Index> rest(a.order.begin() + rank, a.order.end());
+  std::stable_sort(rest.begin(), rest.end(), [&](Eigen::Index x, Eigen::Index y) {
+    return a.S.row(x).norm() > a.S.row(y).norm();
+  });
+  for (std::size_t k = 0; k < rest.size(); ++k) {
+    a.order[std::size_t(rank) + k] = static_cast<int>(rest[k]);
+    a.total_effect[rank + Eigen::Index(k)] = a.S.row(rest[k]).norm();
+    a.independent_effect[rank + Eigen::Index(k)] = 0;
+  }
   for (Eigen::Index k = 0; k < n; ++k)
     if (top > 0 && a.independent_effect[k] > rank_tolerance * top) a.suggested = int(k) + 1;
   return a;
