@@ -42,7 +42,16 @@ $(CAL) $(CAL)/verify:
 ifeq ($(COARSE_CELLS),)
 SIGMA_MESH := $(MODEL)
 SIGMA_SURFACES := $(ED_SURFACES)
+CENTRE_RUN = $(1)/runs/000
 else
+# Multi-fidelity: each iteration's centre also runs on the patient's mesh (utK/fine/): the
+# update takes its innovation from it, the convergence check looks at it.
+CENTRE_RUN = $(1)/fine
+FINE_CENTRE = --fine-centre $(CAL)/ut$(1)/fine
+$(CAL)/ut%/fine/params.yaml: $(CAL)/ut%/design.csv
+	mkdir -p $(@D) && cp $(CAL)/ut$*/runs/000/params.yaml $@
+$(CAL)/ut%/fine/status: $(CAL)/ut%/fine/params.yaml $(MODEL) $(ED_SURFACES)
+	$(call run_folder,$(CAL)/ut$*/fine,$(MODEL),$(ED_SURFACES))
 COARSE := $(CAL)/coarse
 SIGMA_MESH := $(COARSE)/activated.vtu
 SIGMA_SURFACES := $(COARSE)/surfaces.vtp
@@ -76,9 +85,9 @@ $(CAL)/ut%/status: $(CAL)/ut%/params.yaml $(SIGMA_MESH) $(SIGMA_SURFACES)
 	$(call run_folder,$(CAL)/ut$*,$(SIGMA_MESH),$(SIGMA_SURFACES))
 
 .SECONDEXPANSION:
-$(CAL)/ut%/update.yaml: $(CAL)/ut%/design.csv $(OBSERVED) $$(addsuffix /status,$$(call run_folders,$(CAL)/ut$$*))
+$(CAL)/ut%/update.yaml: $(CAL)/ut%/design.csv $(OBSERVED) $$(addsuffix /status,$$(call run_folders,$(CAL)/ut$$*) $(if $(COARSE_CELLS),$(CAL)/ut$$*/fine))
 	$(BIN)/heart-ut update $(CAL)/ut$* --observed $(OBSERVED) --observe $(OBSERVE) \
-	  --form $(UT_FORM) --noise $(UT_NOISE) --tol $(UT_TOL) $(UT_ARGS)
+	  --form $(UT_FORM) --noise $(UT_NOISE) --tol $(UT_TOL) $(call FINE_CENTRE,$*) $(UT_ARGS)
 
 # The iterations, one make each (design, then its runs side by side). From the second on, the
 # centre run (the last X_new) goes first: when it matches to UT_TOL the calibration stops there
@@ -88,8 +97,8 @@ SUBMAKE = $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P)
 $(CAL)/calibrated.yaml: $(PARAMS) $(OBSERVED) $(SIGMA_MESH) $(SIGMA_SURFACES) | $(CAL)
 	@k=1; while :; do \
 	  d=$(CAL)/ut$$k; $(SUBMAKE) $$d/design.csv || exit 1; \
-	  if [ $$k -gt 1 ]; then $(SUBMAKE) $$d/runs/000/status || exit 1; \
-	    if [ "$$($(call UT_CHECK,$$d))" = converged ]; then final=$$d/base.yaml; break; fi; fi; \
+	  if [ $$k -gt 1 ]; then $(SUBMAKE) $(call CENTRE_RUN,$$d)/status || exit 1; \
+	    if [ "$$($(call UT_CHECK,$(call CENTRE_RUN,$$d)))" = converged ]; then final=$$d/base.yaml; break; fi; fi; \
 	  $(SUBMAKE) $$d/update.yaml || exit 1; final=$$d/params_new.yaml; \
 	  if grep -q '^converged: true' $$d/update.yaml || [ $$k -ge $(UT_ITERATIONS) ]; then break; fi; \
 	  k=$$((k + 1)); done; \

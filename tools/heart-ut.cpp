@@ -149,6 +149,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   u->add_option("--spread-factor", it.spread_factor, "With --spread fixed: sd_next = F sd")
       ->capture_default_str();
+  std::string fine_centre;
+  u->add_option("--fine-centre", fine_centre,
+                "Multi-fidelity: the run folder of the centre (runs/000's parameters) on the fine "
+                "mesh; the sigma points' covariances stay the coarse model's");
   u->add_option("-o,--output", params_out,
                 "X_new as a complete parameter file (default: "
                 "STUDY/params_new.yaml)");
@@ -160,7 +164,8 @@ int main(int argc, char** argv) {
   std::string check_dir;
   double check_tol = 0.5;
   DataArgs check_args;
-  c->add_option("study", check_dir, "Study folder whose runs/000 has run")->required();
+  c->add_option("study", check_dir, "Study folder whose runs/000 has run, or a run folder")
+      ->required();
   check_args.add_to(c);
   c->add_option("--tol", check_tol, "Tolerance, % of each observation")->capture_default_str();
 
@@ -182,7 +187,10 @@ int main(int argc, char** argv) {
     if (c->parsed()) {
       const auto obs_keys = parse_observation_keys(check_args.observe);
       const ObservedCurves data = check_args.data();
-      RunOutcome centre = run_outcome(std::filesystem::path(check_dir) / run_name(0));
+      // A study (its runs/000) or a run folder itself (a fine centre run).
+      const std::filesystem::path dir(check_dir);
+      RunOutcome centre =
+          run_outcome(std::filesystem::exists(dir / "design.csv") ? dir / run_name(0) : dir);
       require_all_succeeded({centre}, "the centre run");
       const Eigen::VectorXd err = relative_errors_pct(
           simulated_values(*centre.curves, data, obs_keys, !check_args.no_shift).z,
@@ -198,6 +206,7 @@ int main(int argc, char** argv) {
       const auto obs_keys = parse_observation_keys(data_args.observe);
       const ObservedCurves data = data_args.data();
       it.shift = !data_args.no_shift;
+      it.fine_centre = fine_centre;
       it.update.form = form == "centred" ? UpdateForm::centred : UpdateForm::paper;
       it.spread = spread == "fixed" ? SpreadPolicy::fixed : SpreadPolicy::follow;
       if (!(noise_pct >= 0)) fail_input("--noise must be >= 0 (got {})", noise_pct);

@@ -125,6 +125,31 @@ TEST(UtUpdate, IteratedCentredFormConvergesOnANonlinearModel) {
   }
 }
 
+TEST(UtUpdate, MultiFidelityAimsAtTheFineModel) {
+  // The coarse model has the fine one's Jacobian and an offset: with the fine model's centre
+  // run, one step makes the fine model match; without it, the coarse one.
+  MatrixXd A(2, 2);
+  A << 1.0, 0.3, -0.2, 0.9;
+  const VectorXd offset = (VectorXd(2) << 0.4, -0.25).finished();
+  auto fine = [&](const VectorXd& x) { return VectorXd(A * x); };
+  auto coarse = [&](const VectorXd& x) { return VectorXd(A * x + offset); };
+  const VectorXd z_obs = (VectorXd(2) << 0.5, 0.7).finished();
+  const MatrixXd C = MatrixXd::Identity(2, 2);
+  for (UpdateForm form : {UpdateForm::centred, UpdateForm::paper}) {
+    const UtWeights w = ut_weights(2, {0.1, 2, 0});
+    const MatrixXd s = sigma_points(VectorXd::Zero(2), C, w);
+    UpdateOptions o;
+    o.form = form;
+    o.fine_centre = fine(VectorXd(s.col(0)));
+    const UtUpdate u = ut_update(s, evaluate(s, coarse), z_obs, C, w, o);
+    EXPECT_LT((fine(u.theta_new) - z_obs).norm(), 1e-9);
+    EXPECT_LT((u.predicted - z_obs).norm(), 1e-9);
+    o.fine_centre.resize(0);
+    const UtUpdate c = ut_update(s, evaluate(s, coarse), z_obs, C, w, o);
+    EXPECT_LT((coarse(c.theta_new) - z_obs).norm(), 1e-9);
+  }
+}
+
 TEST(UtUpdate, DampingAndStepLimitShortenTheStep) {
   MatrixXd A = MatrixXd::Identity(2, 2);
   const VectorXd z_obs = (VectorXd(2) << 3, -4).finished();

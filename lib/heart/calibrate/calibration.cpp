@@ -1,5 +1,6 @@
 #include "heart/calibrate/calibration.h"
 
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
@@ -57,8 +58,19 @@ IterationResult ut_iteration(const std::filesystem::path& folder, const Study& s
   IterationResult r(study.base.schema());
   r.runs = observe_runs(folder, study, data, keys, options.shift);
   r.z_obs = observed_values(data, keys);
-  r.centre_error_pct = relative_errors_pct(r.runs.Z.col(0), r.z_obs);
-  r.update = ut_update(sigma, r.runs.Z, r.z_obs, C, w, options.update);
+  UpdateOptions update = options.update;
+  Eigen::VectorXd z_centre = r.runs.Z.col(0);
+  if (!options.fine_centre.empty()) {
+    RunOutcome fine = run_outcome(options.fine_centre);
+    require_all_succeeded({fine}, "the fine centre run");
+    update.fine_centre = simulated_values(*fine.curves, data, keys, options.shift).z;
+    z_centre = update.fine_centre;
+    spdlog::info("multi-fidelity: the centre on the fine model ({}) against the coarse one: {}",
+                 options.fine_centre.string(),
+                 fmt::join(relative_errors_pct(update.fine_centre, r.runs.Z.col(0)), "%, "));
+  }
+  r.centre_error_pct = relative_errors_pct(z_centre, r.z_obs);
+  r.update = ut_update(sigma, r.runs.Z, r.z_obs, C, w, update);
   r.converged = options.tolerance_pct > 0 &&
                 r.centre_error_pct.cwiseAbs().maxCoeff() <= options.tolerance_pct;
   const Eigen::VectorXd theta_new = r.converged ? sigma.col(0) : r.update.theta_new;

@@ -39,6 +39,7 @@ enum class SpreadPolicy { follow, fixed };
 
 struct IterationOptions {
   UpdateOptions update;
+  std::filesystem::path fine_centre;  // multi-fidelity: the centre's run folder on the fine mesh
   bool shift = true;
   double tolerance_pct = 0;  // the centre run within this of every observation: converged
   SpreadPolicy spread = SpreadPolicy::follow;
@@ -48,8 +49,8 @@ struct IterationOptions {
 struct IterationResult {
   UtUpdate update;
   RunObservations runs;
-  Eigen::VectorXd z_obs, centre_error_pct;
-  bool converged = false;  // the centre already matched: X_new is the centre
+  Eigen::VectorXd z_obs, centre_error_pct;  // the fine centre's errors when there is one
+  bool converged = false;                   // the centre already matched: X_new is the centre
   Eigen::VectorXd sd_next;
   io::Parameters params_new;
   std::vector<std::string> clipped;

@@ -90,6 +90,11 @@ UtUpdate ut_update(const Eigen::MatrixXd& sigma, const Eigen::MatrixXd& Z,
   Eigen::LDLT<Eigen::MatrixXd> ldlt(S);
   u.gain = ldlt.solve(u.cov_xz.transpose()).transpose();
   u.innovation = z_obs - z_ref;
+  if (options.fine_centre.size()) {
+    if (options.fine_centre.size() != m)
+      fail_input("{} fine-model observations for {} observations", options.fine_centre.size(), m);
+    u.innovation -= options.fine_centre - u.z_centre;
+  }
   u.step = u.gain * u.innovation;
   Eigen::LLT<Eigen::MatrixXd> c(C);
   const Eigen::VectorXd whitened = c.matrixL().solve(u.step);
@@ -102,7 +107,7 @@ UtUpdate ut_update(const Eigen::MatrixXd& sigma, const Eigen::MatrixXd& Z,
   u.posterior = C - u.gain * S * u.gain.transpose();
   // Z linearised about the centre: dZ = Cov(Z,X) C^-1 dtheta (the secant Jacobian).
   const Eigen::MatrixXd J = c.solve(u.cov_xz).transpose();
-  u.predicted = u.z_centre + J * u.step;
+  u.predicted = (options.fine_centre.size() ? options.fine_centre : u.z_centre) + J * u.step;
   return u;
 }
 

@@ -45,12 +45,18 @@ struct UpdateOptions {
   double damping = 0;           // Levenberg-Marquardt: Cov(Z,Z) + R + damping diag(Cov(Z,Z))
   double max_step = 0;          // step limited to this many prior standard deviations (0: none)
   double max_condition = 1e12;  // refuse a worse conditioned Cov(Z,Z) + R
+  // Multi-fidelity: Z_0 of the centre on the fine model, when the sigma points ran on a coarse
+  // one. The covariances (the Jacobian) stay the coarse model's; the innovation is corrected
+  // by the fine-minus-coarse difference at the centre, so that the step aims at the fine
+  // model's match. Empty: none.
+  Eigen::VectorXd fine_centre;
 };
 
 struct UtUpdate {
   Eigen::VectorXd z_mean;      // the weighted mean Zbar
   Eigen::VectorXd z_centre;    // the centre run's Z_0
-  Eigen::VectorXd innovation;  // Z_obs - Zbar (paper) or Z_obs - Z_0 (centred)
+  Eigen::VectorXd innovation;  // Z_obs - Zbar (paper) or Z_obs - Z_0 (centred), less the
+                               // fine-minus-coarse difference at the centre if given
   Eigen::VectorXd step, theta_new;
   Eigen::MatrixXd cov_xz, cov_zz, gain;  // cov_zz includes R
   Eigen::MatrixXd posterior;             // C - K Cov(Z,Z) K'
