@@ -47,7 +47,7 @@ else
 # Multi-fidelity: each iteration's centre also runs on the patient's mesh (utK/fine/): the
 # update takes its innovation from it, the convergence check looks at it.
 CENTRE_RUN = $(1)/fine
-FINE_CENTRE = --fine-centre $(CAL)/ut$(1)/fine
+FINE_CENTRE = --fine-centre $(CAL)/ut$(1)/fine $(if $(filter-out 1,$(1)),--previous $(CAL)/ut$(shell expr $(1) - 1))
 $(CAL)/ut%/fine/params.yaml: $(CAL)/ut%/design.csv
 	mkdir -p $(@D) && cp $(CAL)/ut$*/runs/000/params.yaml $@
 $(CAL)/ut%/fine/status: $(CAL)/ut%/fine/params.yaml $(MODEL) $(ED_SURFACES)

@@ -153,6 +153,10 @@ int main(int argc, char** argv) {
   u->add_option("--fine-centre", fine_centre,
                 "Multi-fidelity: the run folder of the centre (runs/000's parameters) on the fine "
                 "mesh; the sigma points' covariances stay the coarse model's");
+  std::string previous_iteration;
+  u->add_option("--previous", previous_iteration,
+                "Multi-fidelity from the second iteration: the previous iteration's folder (its "
+                "fine/ run), to correct the coarse Jacobian by the fine model's last step");
   u->add_option("-o,--output", params_out,
                 "X_new as a complete parameter file (default: "
                 "STUDY/params_new.yaml)");
@@ -207,16 +211,21 @@ int main(int argc, char** argv) {
       const ObservedCurves data = data_args.data();
       it.shift = !data_args.no_shift;
       it.fine_centre = fine_centre;
+      it.previous = previous_iteration;
+      if (!previous_iteration.empty() && fine_centre.empty())
+        fail_input(
+            "--previous corrects the coarse Jacobian of a multi-fidelity update: it needs "
+            "--fine-centre");
       it.update.form = form == "centred" ? UpdateForm::centred : UpdateForm::paper;
       it.spread = spread == "fixed" ? SpreadPolicy::fixed : SpreadPolicy::follow;
       if (!(noise_pct >= 0)) fail_input("--noise must be >= 0 (got {})", noise_pct);
       it.update.noise_sd = observed_values(data, obs_keys).cwiseAbs() * (noise_pct / 100);
       const IterationResult r = ut_iteration(study_dir, study, data, obs_keys, it);
       for (std::size_t i = 0; i < obs_keys.size(); ++i)
-        spdlog::info("{}: observed {:.5g} {}, centre run {:.5g} ({:+.3f}%), UT mean {:.5g}",
+        spdlog::info("{}: observed {:.5g} {}, centre run {:.5g}, error {:+.3f}%{}, UT mean {:.5g}",
                      obs_keys[i].name(), r.z_obs[Eigen::Index(i)], obs_keys[i].unit(),
-                     r.update.z_centre[Eigen::Index(i)], r.centre_error_pct[Eigen::Index(i)],
-                     r.update.z_mean[Eigen::Index(i)]);
+                     r.z_centre[Eigen::Index(i)], r.centre_error_pct[Eigen::Index(i)],
+                     fine_centre.empty() ? "" : " (fine centre)", r.update.z_mean[Eigen::Index(i)]);
       spdlog::info("Cov(Z,Z) + R: condition number {:.3g}; step {:.3g} prior sd{}",
                    r.update.condition, r.update.step_norm,
                    r.update.step_limited ? " (limited)" : "");

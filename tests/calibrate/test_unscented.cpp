@@ -150,6 +150,38 @@ TEST(UtUpdate, MultiFidelityAimsAtTheFineModel) {
   }
 }
 
+TEST(UtUpdate, BroydenCorrectsACoarseJacobianThatMissesTheFineOne) {
+  // The fine model is 1.5 times as sensitive as the coarse one. Without the correction the
+  // iterates oscillate about the answer (fine Z at 1.5, then 0.75 of Z_obs); with it, the
+  // second step lands.
+  MatrixXd A(2, 2);
+  A << 1.0, 0.3, -0.2, 0.9;
+  auto coarse = [&](const VectorXd& x) { return VectorXd(A * x); };
+  auto fine = [&](const VectorXd& x) { return VectorXd(1.5 * A * x); };
+  const VectorXd z_obs = (VectorXd(2) << 0.5, 0.7).finished();
+  const MatrixXd C = MatrixXd::Identity(2, 2);
+  const UtWeights w = ut_weights(2, {0.1, 2, 0});
+  auto step = [&](const VectorXd& theta, const VectorXd& prev_theta) {
+    const MatrixXd s = sigma_points(theta, C, w);
+    UpdateOptions o;
+    o.form = UpdateForm::centred;
+    o.fine_centre = fine(theta);
+    if (prev_theta.size()) {
+      o.previous_theta = prev_theta;
+      o.previous_fine = fine(prev_theta);
+    }
+    return ut_update(s, evaluate(s, coarse), z_obs, C, w, o);
+  };
+  const VectorXd t0 = VectorXd::Zero(2);
+  const VectorXd t1 = step(t0, VectorXd()).theta_new;
+  EXPECT_LT((fine(t1) - 1.5 * z_obs).norm(), 1e-9);
+  const UtUpdate u2 = step(t1, t0);
+  EXPECT_NEAR(u2.secant_mismatch, 1.0 / 3, 1e-9);
+  EXPECT_LT((fine(u2.theta_new) - z_obs).norm(), 1e-9);
+  const VectorXd uncorrected = step(t1, VectorXd()).theta_new;
+  EXPECT_LT((fine(uncorrected) - 0.75 * z_obs).norm(), 1e-9);
+}
+
 TEST(UtUpdate, DampingAndStepLimitShortenTheStep) {
   MatrixXd A = MatrixXd::Identity(2, 2);
   const VectorXd z_obs = (VectorXd(2) << 3, -4).finished();

@@ -65,12 +65,27 @@ IterationResult ut_iteration(const std::filesystem::path& folder, const Study& s
     require_all_succeeded({fine}, "the fine centre run");
     update.fine_centre = simulated_values(*fine.curves, data, keys, options.shift).z;
     z_centre = update.fine_centre;
-    spdlog::info("multi-fidelity: the centre on the fine model ({}) against the coarse one: {}",
-                 options.fine_centre.string(),
-                 fmt::join(relative_errors_pct(update.fine_centre, r.runs.Z.col(0)), "%, "));
+    const Eigen::VectorXd d = relative_errors_pct(update.fine_centre, r.runs.Z.col(0));
+    std::string diff;
+    for (Eigen::Index i = 0; i < d.size(); ++i) diff += fmt::format(" {:+.2f}%", d[i]);
+    spdlog::info("multi-fidelity: the fine model's centre ({}) against the coarse one:{}",
+                 options.fine_centre.string(), diff);
+    if (!options.previous.empty()) {
+      const Study prev = read_study(options.previous, study.base.schema());
+      RunOutcome prev_fine = run_outcome(options.previous / "fine");
+      require_all_succeeded({prev_fine}, "the previous iteration's fine centre run");
+      update.previous_theta = study.space.theta(prev.base);
+      update.previous_fine = simulated_values(*prev_fine.curves, data, keys, options.shift).z;
+    }
   }
+  r.z_centre = z_centre;
   r.centre_error_pct = relative_errors_pct(z_centre, r.z_obs);
   r.update = ut_update(sigma, r.runs.Z, r.z_obs, C, w, update);
+  if (r.update.secant_mismatch > 0)
+    spdlog::info(
+        "the coarse Jacobian missed the fine model's change over the last step by {:.1f}%: "
+        "corrected (Broyden)",
+        100 * r.update.secant_mismatch);
   r.converged = options.tolerance_pct > 0 &&
                 r.centre_error_pct.cwiseAbs().maxCoeff() <= options.tolerance_pct;
   const Eigen::VectorXd theta_new = r.converged ? sigma.col(0) : r.update.theta_new;
@@ -110,7 +125,6 @@ void write_iteration(const std::filesystem::path& folder, const Study& study,
     }
     io::write_csv(out.add(folder / "observations.csv"), t);
   }
-  const Eigen::VectorXd theta0 = study.space.theta(study.base);
   const Eigen::VectorXd theta_new = study.space.theta(r.params_new);
   {
     io::Table t;
@@ -133,7 +147,7 @@ void write_iteration(const std::filesystem::path& folder, const Study& study,
         {"observation", "unit", "observed", "centre", "ut_mean", "predicted", "centre_error_pct"});
     for (Eigen::Index i = 0; i < m; ++i)
       t.add_row({keys[size_t(i)].name(), keys[size_t(i)].unit(), io::format_number(r.z_obs[i]),
-                 io::format_number(r.update.z_centre[i]), io::format_number(r.update.z_mean[i]),
+                 io::format_number(r.z_centre[i]), io::format_number(r.update.z_mean[i]),
                  io::format_number(r.update.predicted[i]),
                  io::format_number(r.centre_error_pct[i], 6)});
     io::write_csv(out.add(folder / "update_observations.csv"), t);
@@ -172,7 +186,6 @@ void write_iteration(const std::filesystem::path& folder, const Study& study,
     y << YAML::EndMap << YAML::EndMap;
     write_yaml(out.add(folder / "update.yaml"), y);
   }
-  (void)theta0;
   io::write_parameters(out.add(params_out), r.params_new);
 }
 

@@ -5,8 +5,9 @@
 // Files an update writes into the study folder:
 //   observations.csv          run, shift_s and every observation of each run
 //   update.csv                parameter, unit, x0, x_new, prior and posterior sd (in theta)
-//   update_observations.csv   observation, unit, observed, centre run, UT mean, linearised
-//                             prediction at X_new, the centre run's error in %
+//   update_observations.csv   observation, unit, observed, centre run (on the fine mesh when
+//                             multi-fidelity), UT mean, linearised prediction at X_new, the
+//                             centre run's error in %
 //   posterior_correlation.csv the calibrated parameters' posterior correlation
 //   update.yaml               what the next iteration starts from (theta_new, its spread)
 // and the complete calibrated parameter set (params_new.yaml by default).
@@ -40,6 +41,9 @@ enum class SpreadPolicy { follow, fixed };
 struct IterationOptions {
   UpdateOptions update;
   std::filesystem::path fine_centre;  // multi-fidelity: the centre's run folder on the fine mesh
+  // and the previous iteration's study folder (its fine/ run and base), for the Broyden
+  // correction of the coarse Jacobian
+  std::filesystem::path previous;
   bool shift = true;
   double tolerance_pct = 0;  // the centre run within this of every observation: converged
   SpreadPolicy spread = SpreadPolicy::follow;
@@ -49,8 +53,8 @@ struct IterationOptions {
 struct IterationResult {
   UtUpdate update;
   RunObservations runs;
-  Eigen::VectorXd z_obs, centre_error_pct;  // the fine centre's errors when there is one
-  bool converged = false;                   // the centre already matched: X_new is the centre
+  Eigen::VectorXd z_obs, z_centre, centre_error_pct;  // the fine centre's when there is one
+  bool converged = false;  // the centre already matched: X_new is the centre
   Eigen::VectorXd sd_next;
   io::Parameters params_new;
   std::vector<std::string> clipped;

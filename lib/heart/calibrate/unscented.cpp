@@ -69,6 +69,24 @@ UtUpdate ut_update(const Eigen::MatrixXd& sigma, const Eigen::MatrixXd& Z,
     u.cov_xz += w.wc(int(j)) * (sigma.col(j) - x_ref) * dz.transpose();
     u.cov_zz += w.wc(int(j)) * dz * dz.transpose();
   }
+  Eigen::LLT<Eigen::MatrixXd> c(C);
+  if (options.previous_theta.size() == n && options.fine_centre.size() == m &&
+      options.previous_fine.size() == m) {
+    // The secant Jacobian J = Cov(Z,X) C^-1, corrected so that J s = y over the last step s
+    // of the fine model; the covariances are then those of the corrected linear model.
+    Eigen::MatrixXd J = c.solve(u.cov_xz).transpose();
+    const Eigen::VectorXd step = sigma.col(0) - options.previous_theta;
+    const Eigen::VectorXd y = options.fine_centre - options.previous_fine;
+    const Eigen::VectorXd cs = c.solve(step);
+    const double denom = step.dot(cs);
+    if (denom > 0 && y.norm() > 0) {
+      const Eigen::VectorXd miss = y - J * step;
+      u.secant_mismatch = miss.norm() / y.norm();
+      J += miss * cs.transpose() / denom;
+      u.cov_xz = C * J.transpose();
+      u.cov_zz = J * C * J.transpose();
+    }
+  }
   Eigen::MatrixXd S = u.cov_zz;
   if (options.noise_sd.size() == m) S += options.noise_sd.array().square().matrix().asDiagonal();
   if (options.damping > 0) S += options.damping * Eigen::MatrixXd(u.cov_zz.diagonal().asDiagonal());
@@ -96,7 +114,6 @@ UtUpdate ut_update(const Eigen::MatrixXd& sigma, const Eigen::MatrixXd& Z,
     u.innovation -= options.fine_centre - u.z_centre;
   }
   u.step = u.gain * u.innovation;
-  Eigen::LLT<Eigen::MatrixXd> c(C);
   const Eigen::VectorXd whitened = c.matrixL().solve(u.step);
   u.step_norm = whitened.norm();
   if (options.max_step > 0 && u.step_norm > options.max_step) {

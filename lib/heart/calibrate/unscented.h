@@ -50,6 +50,11 @@ struct UpdateOptions {
   // by the fine-minus-coarse difference at the centre, so that the step aims at the fine
   // model's match. Empty: none.
   Eigen::VectorXd fine_centre;
+  // Multi-fidelity, from the second iteration: the previous iteration's centre (theta) and its
+  // fine observations. The coarse Jacobian is corrected by Broyden's rank-one update (least
+  // change in the prior's metric) so that it maps the last step onto the fine model's change:
+  // the coarse model's sensitivities can differ from the fine one's by tens of per cent.
+  Eigen::VectorXd previous_theta, previous_fine;
 };
 
 struct UtUpdate {
@@ -64,6 +69,9 @@ struct UtUpdate {
   double condition = 0;                  // of cov_zz
   double step_norm = 0;                  // sqrt(step' C^-1 step), in prior standard deviations
   bool step_limited = false;
+  // With a Broyden correction: |y - J_coarse s| / |y|, how far the coarse Jacobian missed the
+  // fine model's change over the last step (0 when not corrected).
+  double secant_mismatch = 0;
 };
 
 // sigma: n x (2n+1) from sigma_points; Z: m x (2n+1), the observations of each run.
