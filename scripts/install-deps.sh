@@ -13,7 +13,7 @@ packages=(
   libnifti2-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev zlib1g-dev
-  libnlopt-cxx-dev gnuplot-nox
+  libnlopt-dev libnlopt-cxx-dev gnuplot-nox
 )
 
 missing=()

@@ -5,9 +5,6 @@
 // interrupted fit resumes (the optimiser is deterministic).
 #include <spdlog/spdlog.h>
 
-#include <fstream>
-#include <sstream>
-
 #include "heart/beat/beat_parameters.h"
 #include "heart/calibrate/design.h"
 #include "heart/calibrate/optimiser.h"
@@ -16,21 +13,9 @@
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
 #include "heart/io/csv.h"
-#include "heart/io/files.h"
-
-namespace {
 
 using namespace heart;
 using namespace heart::calibrate;
-
-std::string file_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   heart::cli::Tool tool(
@@ -74,28 +59,7 @@ int main(int argc, char** argv) {
     base.set_si("beat.frames", static_cast<double>(data.t.size()));
     const std::filesystem::path dir(out_dir);
     const Simulate simulate = [&](std::size_t k, const io::Parameters& p) {
-      const auto run = dir / run_name(k);
-      std::filesystem::create_directories(run);
-      const auto wanted = run / "params.yaml.new";
-      io::write_parameters(wanted, p);
-      const bool same = std::filesystem::exists(run / "params.yaml") &&
-                        file_text(run / "params.yaml") == file_text(wanted);
-      if (same && run_outcome(run).curves) {
-        std::filesystem::remove(wanted);
-        spdlog::info("{}: reused", run.string());
-        return *run_outcome(run).curves;
-      }
-      std::filesystem::rename(wanted, run / "params.yaml");
-      std::filesystem::remove(run / "curves.csv");
-      const std::string cmd = command + " --params '" + (run / "params.yaml").string() + "' -o '" +
-                              (run / "curves.csv").string() + "' > '" + (run / "log").string() +
-                              "' 2>&1";
-      const int status = std::system(cmd.c_str());
-      const int code = WIFEXITED(status) ? WEXITSTATUS(status) : 128;
-      std::ofstream(run / "status") << code << "\n";
-      const RunOutcome outcome = run_outcome(run);
-      if (!outcome.curves) fail_runtime("{}: {}", run.string(), outcome.status);
-      return *outcome.curves;
+      return run_in_folder(dir / run_name(k), p, command);
     };
     const FitResult r = fit_observations(space, base, data, obs_keys, o, simulate);
     const FitEvaluation& best = r.history[r.best];

@@ -77,11 +77,7 @@ void analyse(const std::string& folder, const std::string& out_dir_arg, bool fig
          {std::pair{"lv", "LV.V_min,LV.q_max,LV.q_min"},
           std::pair{"both", "LV.V_min,LV.q_max,LV.q_min,RV.V_min,RV.q_max,RV.q_min"}}) {
       const auto keys = parse_observation_keys(list);
-      Eigen::MatrixXd Z(Eigen::Index(keys.size()), c.Z.cols());
-      for (std::size_t k = 0; k < keys.size(); ++k)
-        for (std::size_t a = 0; a < c.keys.size(); ++a)
-          if (c.keys[a].name() == keys[k].name()) Z.row(Eigen::Index(k)) = c.Z.row(Eigen::Index(a));
-      const SvdAnalysis a = svd_analysis(s, Z);
+      const SvdAnalysis a = svd_analysis(s, c.rows(keys));
       io::Table sv;
       sv.set_columns({"index", "singular_value", "parameters_loading (|U| > 0.3)"});
       for (Eigen::Index k = 0; k < a.singular.size(); ++k) {

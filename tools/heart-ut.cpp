@@ -6,7 +6,6 @@
 
 #include "heart/beat/beat_parameters.h"
 #include "heart/calibrate/calibration.h"
-#include "heart/calibrate/run_results.h"
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
@@ -193,14 +192,12 @@ int main(int argc, char** argv) {
       const ObservedCurves data = check_args.data();
       // A study (its runs/000) or a run folder itself (a fine centre run).
       const std::filesystem::path dir(check_dir);
-      RunOutcome centre =
-          run_outcome(std::filesystem::exists(dir / "design.csv") ? dir / run_name(0) : dir);
-      require_all_succeeded({centre}, "the centre run");
-      const Eigen::VectorXd err = relative_errors_pct(
-          simulated_values(*centre.curves, data, obs_keys, !check_args.no_shift).z,
-          observed_values(data, obs_keys));
-      for (std::size_t i = 0; i < obs_keys.size(); ++i)
-        spdlog::info("{}: centre run {:+.3f}%", obs_keys[i].name(), err[Eigen::Index(i)]);
+      const RunErrors e = run_errors(
+          std::filesystem::exists(dir / "design.csv") ? dir / run_name(0) : dir, check_args.data(),
+          parse_observation_keys(check_args.observe), !check_args.no_shift);
+      const Eigen::VectorXd& err = e.error_pct;
+      for (std::size_t i = 0; i < e.keys.size(); ++i)
+        spdlog::info("{}: centre run {:+.3f}%", e.keys[i].name(), err[Eigen::Index(i)]);
       const bool ok = err.cwiseAbs().maxCoeff() <= check_tol;
       fmt::print("{}\n", ok ? "converged" : "not converged");
       return;
@@ -247,43 +244,17 @@ int main(int argc, char** argv) {
       return;
     }
     // errors
-    const auto obs_keys = parse_observation_keys(verify_args.observe);
     const ObservedCurves data = verify_args.data();
-    std::vector<ObservationKey> all = obs_keys;
-    for (const std::string side : {"LV", "RV"})
-      if (data.table.has("V_" + side + "_mL"))
-        for (const std::string q : {"EDV", "ESV", "EF"}) {
-          const ObservationKey k{side, q};
-          bool have = false;
-          for (const auto& a : all) have = have || a.name() == k.name();
-          if (!have) all.push_back(k);
-        }
-    // A run folder (its curves.csv, or why it has none) or a curves file.
-    io::Table curves_table;
-    if (std::filesystem::is_directory(curves)) {
-      RunOutcome run = run_outcome(curves);
-      require_all_succeeded({run}, "the verification run");
-      curves_table = *run.curves;
-    } else {
-      curves_table = io::read_csv(curves);
-    }
-    const SimulatedObservations sim =
-        simulated_values(curves_table, data, all, !verify_args.no_shift);
-    const Eigen::VectorXd z_obs = observed_values(data, all);
-    const Eigen::VectorXd err = relative_errors_pct(sim.z, z_obs);
-    io::Table t;
-    t.set_columns({"observation", "observed", "simulated", "error_pct"});
-    for (std::size_t i = 0; i < all.size(); ++i) {
-      const auto k = Eigen::Index(i);
-      t.add_row({all[i].column(), io::format_number(z_obs[k]), io::format_number(sim.z[k]),
-                 io::format_number(err[k], 6)});
-      spdlog::info("{}: observed {:.5g} {}, simulated {:.5g}, error {:+.3f}%", all[i].name(),
-                   z_obs[k], all[i].unit(), sim.z[k], err[k]);
-    }
-    t.add_row({"time_shift_s", "", io::format_number(sim.shift_s), ""});
+    const RunErrors e = run_errors(
+        curves, data, with_volume_summaries(parse_observation_keys(verify_args.observe), data),
+        !verify_args.no_shift);
+    for (std::size_t i = 0; i < e.keys.size(); ++i)
+      spdlog::info("{}: observed {:.5g} {}, simulated {:.5g}, error {:+.3f}%", e.keys[i].name(),
+                   e.z_obs[Eigen::Index(i)], e.keys[i].unit(), e.sim.z[Eigen::Index(i)],
+                   e.error_pct[Eigen::Index(i)]);
     cli::OutputFiles out;
-    io::write_csv(out.add(errors_out), t);
-    if (!aligned_out.empty()) io::write_csv(out.add(aligned_out), sim.aligned);
+    io::write_csv(out.add(errors_out), e.table());
+    if (!aligned_out.empty()) io::write_csv(out.add(aligned_out), e.sim.aligned);
     out.commit();
   });
 }

@@ -4,6 +4,7 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -187,6 +188,50 @@ void write_iteration(const std::filesystem::path& folder, const Study& study,
     write_yaml(out.add(folder / "update.yaml"), y);
   }
   io::write_parameters(out.add(params_out), r.params_new);
+}
+
+RunErrors run_errors(const std::filesystem::path& run, const ObservedCurves& data,
+                     const std::vector<ObservationKey>& keys, bool shift) {
+  io::Table curves;
+  if (std::filesystem::is_directory(run)) {
+    RunOutcome outcome = run_outcome(run);
+    require_all_succeeded({outcome}, run.string());
+    curves = std::move(*outcome.curves);
+  } else {
+    curves = io::read_csv(run);
+  }
+  RunErrors e;
+  e.keys = keys;
+  e.sim = simulated_values(curves, data, keys, shift);
+  e.z_obs = observed_values(data, keys);
+  e.error_pct = relative_errors_pct(e.sim.z, e.z_obs);
+  return e;
+}
+
+io::Table RunErrors::table() const {
+  io::Table t;
+  t.set_columns({"observation", "observed", "simulated", "error_pct"});
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto k = Eigen::Index(i);
+    t.add_row({keys[i].column(), io::format_number(z_obs[k]), io::format_number(sim.z[k]),
+               io::format_number(error_pct[k], 6)});
+  }
+  t.add_row({"time_shift_s", "", io::format_number(sim.shift_s), ""});
+  return t;
+}
+
+std::vector<ObservationKey> with_volume_summaries(std::vector<ObservationKey> keys,
+                                                  const ObservedCurves& data) {
+  for (const char* side : {"LV", "RV"}) {
+    if (!data.table.has(std::string("V_") + side + "_mL")) continue;
+    for (const char* q : {"EDV", "ESV", "EF"}) {
+      const ObservationKey k{side, q};
+      if (std::none_of(keys.begin(), keys.end(),
+                       [&](const ObservationKey& a) { return a.name() == k.name(); }))
+        keys.push_back(k);
+    }
+  }
+  return keys;
 }
 
 Study next_study(const std::filesystem::path& previous, const io::ParameterSchema& schema) {

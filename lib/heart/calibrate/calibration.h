@@ -70,6 +70,23 @@ void write_iteration(const std::filesystem::path& folder, const Study& study,
                      const std::vector<ObservationKey>& keys, const IterationResult& r,
                      const std::filesystem::path& params_out, cli::OutputFiles& out);
 
+// One run against the data: its observations after the time shift, the observed ones and
+// the relative errors. `run` is a run folder (InputError with its status when it has no
+// curves) or a curves file.
+struct RunErrors {
+  std::vector<ObservationKey> keys;
+  SimulatedObservations sim;
+  Eigen::VectorXd z_obs, error_pct;
+  io::Table table() const;  // observation,observed,simulated,error_pct and time_shift_s
+};
+RunErrors run_errors(const std::filesystem::path& run, const ObservedCurves& data,
+                     const std::vector<ObservationKey>& keys, bool shift);
+
+// keys, then EDV, ESV and EF of each ventricle the data have, where keys lack them (the
+// verification's table, as the paper's Table 3 and the ejection fraction).
+std::vector<ObservationKey> with_volume_summaries(std::vector<ObservationKey> keys,
+                                                  const ObservedCurves& data);
+
 // The next iteration's design from a folder that write_iteration has filled.
 Study next_study(const std::filesystem::path& previous, const io::ParameterSchema& schema);
 

@@ -1,5 +1,6 @@
 #include "heart/calibrate/collect.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -53,6 +54,18 @@ Collected collect_runs(const std::filesystem::path& folder, const Study& study) 
     c.table.add_row(cells);
   }
   return c;
+}
+
+Eigen::MatrixXd Collected::rows(const std::vector<ObservationKey>& wanted) const {
+  Eigen::MatrixXd out(Eigen::Index(wanted.size()), Z.cols());
+  for (std::size_t k = 0; k < wanted.size(); ++k) {
+    const auto it = std::find_if(keys.begin(), keys.end(), [&](const ObservationKey& a) {
+      return a.name() == wanted[k].name();
+    });
+    if (it == keys.end()) fail_input("observation {} was not collected", wanted[k].name());
+    out.row(Eigen::Index(k)) = Z.row(it - keys.begin());
+  }
+  return out;
 }
 
 Collected read_collected(const std::filesystem::path& path) {

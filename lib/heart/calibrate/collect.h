@@ -20,6 +20,8 @@ struct Collected {
   std::vector<std::string> status;  // per run
   io::Table table;                  // observations.csv
   int failed = 0;
+  // The rows of Z for these observations, in their order (InputError for one not collected).
+  Eigen::MatrixXd rows(const std::vector<ObservationKey>& wanted) const;
 };
 
 Collected collect_runs(const std::filesystem::path& folder, const Study& study);

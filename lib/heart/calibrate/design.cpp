@@ -131,6 +131,14 @@ void write_study(const Study& s, const std::filesystem::path& folder, cli::Outpu
   }
   io::write_parameters(out.add(folder / "base.yaml"), s.base);
 
+  // Each run's complete parameter set, once: its values fill design.csv and its params.yaml.
+  std::vector<io::Parameters> params;
+  for (std::size_t j = 0; j < s.runs.size(); ++j) {
+    std::vector<std::string> clipped;
+    params.push_back(s.space.apply(s.base, s.runs[j].theta, &clipped));
+    for (const auto& key : clipped)
+      spdlog::warn("run {}: {} clipped into its accepted bounds", j, key);
+  }
   io::Table table;
   std::vector<double> ids;
   std::vector<std::string> kinds, varied;
@@ -145,22 +153,12 @@ void write_study(const Study& s, const std::filesystem::path& folder, cli::Outpu
   table.add_text("varied", varied);
   for (std::size_t i = 0; i < s.space.size(); ++i) {
     std::vector<double> col;
-    for (const auto& r : s.runs) {
-      std::vector<std::string> clipped;
-      const io::Parameters p = s.space.apply(s.base, r.theta, &clipped);
-      col.push_back(s.space[i].to_unit(p.si(s.space[i].key)));
-    }
+    for (const auto& p : params) col.push_back(s.space[i].to_unit(p.si(s.space[i].key)));
     table.add(column_name(s.space[i]), col, 12);
   }
   io::write_csv(out.add(folder / "design.csv"), table);
-
-  for (std::size_t j = 0; j < s.runs.size(); ++j) {
-    std::vector<std::string> clipped;
-    const io::Parameters p = s.space.apply(s.base, s.runs[j].theta, &clipped);
-    for (const auto& key : clipped)
-      spdlog::warn("run {}: {} clipped into its accepted bounds", j, key);
-    io::write_parameters(out.add(folder / run_name(j) / "params.yaml"), p);
-  }
+  for (std::size_t j = 0; j < s.runs.size(); ++j)
+    io::write_parameters(out.add(folder / run_name(j) / "params.yaml"), params[j]);
 }
 
 Study read_study(const std::filesystem::path& folder, const io::ParameterSchema& schema) {

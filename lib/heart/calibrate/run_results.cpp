@@ -1,5 +1,9 @@
 #include "heart/calibrate/run_results.h"
 
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
 #include <fstream>
 
 #include "heart/core/error.h"
@@ -42,6 +46,36 @@ RunOutcome run_outcome(const std::filesystem::path& run_folder) {
   for (char& ch : r.status)  // one CSV cell
     if (ch == ',' || ch == '"' || ch == '\r') ch = ';';
   return r;
+}
+
+io::Table run_in_folder(const std::filesystem::path& folder, const io::Parameters& p,
+                        const std::string& command) {
+  std::filesystem::create_directories(folder);
+  const auto params = folder / "params.yaml", wanted = folder / "params.yaml.new";
+  io::write_parameters(wanted, p);
+  auto text = [](const std::filesystem::path& f) {
+    std::ifstream in(f);
+    return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  };
+  if (std::filesystem::exists(params) && text(params) == text(wanted)) {
+    RunOutcome done = run_outcome(folder);
+    if (done.curves) {
+      std::filesystem::remove(wanted);
+      spdlog::info("{}: reused", folder.string());
+      return std::move(*done.curves);
+    }
+  }
+  std::filesystem::rename(wanted, params);
+  std::filesystem::remove(folder / "curves.csv");
+  std::filesystem::remove(folder / "status");
+  const std::string cmd = command + " --params '" + params.string() + "' -o '" +
+                          (folder / "curves.csv").string() + "' > '" + (folder / "log").string() +
+                          "' 2>&1";
+  const int status = std::system(cmd.c_str());
+  std::ofstream(folder / "status") << (WIFEXITED(status) ? WEXITSTATUS(status) : 128) << "\n";
+  RunOutcome outcome = run_outcome(folder);
+  if (!outcome.curves) fail_runtime("{}: {}", folder.string(), outcome.status);
+  return std::move(*outcome.curves);
 }
 
 void require_all_succeeded(const std::vector<RunOutcome>& outcomes, const std::string& what) {
