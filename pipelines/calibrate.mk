@@ -94,8 +94,10 @@ $(CAL)/ut%/update.yaml: $(CAL)/ut%/design.csv $(OBSERVED) $$(addsuffix /status,$
 # without the other 2n runs. Otherwise the update, until UT_ITERATIONS are done.
 UT_CHECK = $(BIN)/heart-ut check $(1) --observed $(OBSERVED) --observe $(OBSERVE) --tol $(UT_TOL) -q
 SUBMAKE = $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P)
+# '+': the sub-makes reach $(MAKE) through SUBMAKE, which make does not see as recursive; without
+# it they lose the jobserver and run their runs one at a time.
 $(CAL)/calibrated.yaml: $(PARAMS) $(OBSERVED) $(SIGMA_MESH) $(SIGMA_SURFACES) | $(CAL)
-	@k=1; while :; do \
+	+@k=1; while :; do \
 	  d=$(CAL)/ut$$k; $(SUBMAKE) $$d/design.csv || exit 1; \
 	  if [ $$k -gt 1 ]; then $(SUBMAKE) $(call CENTRE_RUN,$$d)/status || exit 1; \
 	    if [ "$$($(call UT_CHECK,$(call CENTRE_RUN,$$d)))" = converged ]; then final=$$d/base.yaml; break; fi; fi; \

@@ -137,8 +137,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   u->add_option("--damping", it.update.damping, "Levenberg-Marquardt damping of Cov(Z,Z) (0: none)")
       ->capture_default_str();
+  it.update.max_step = 1;
   u->add_option("--max-step", it.update.max_step,
-                "Limit the step to this many prior standard deviations (0: none)")
+                "Limit the step to this many prior standard deviations (0: none); the prior's "
+                "own spread by default, which a linearisation from the sigma points cannot "
+                "be trusted beyond")
       ->capture_default_str();
   u->add_option("--tol", it.tolerance_pct,
                 "Converged when the centre run is within this % of every observation")
