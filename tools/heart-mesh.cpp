@@ -39,6 +39,9 @@ int main(int argc, char** argv) {
   app.add_option("--surfaces", surfaces_path, "surfaces.vtp to write")->required();
   app.add_option("--rings", rings_path, "rings.vtp to write (default: beside --surfaces)");
   app.add_option("--quality", quality_path, "Quality report CSV (quantity,value)");
+  std::string labels_out;
+  app.add_option("--meshed-labels", labels_out,
+                 "Image of the labels as meshed (after resampling and clean-up) to write");
   app.add_option("--labels", labels_text, "Label values, e.g. myo=1,lv=2,rv=3");
   app.add_option("--landmarks", landmarks_path, "CSV valve,x_mm,y_mm,z_mm naming the valves");
   app.add_option("--target-cells", target, "Choose sizes to land near N tetrahedra (within 25%)");
@@ -58,11 +61,21 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::optional<double> smoothing_mm;
   app.add_option("--smoothing", smoothing_mm,
-                 "Gaussian sigma (mm) on the myocardium before meshing; 0 for none "
-                 "(default: max(1, 0.8 x largest voxel spacing))");
+                 "Gaussian sigma (mm) on the myocardium's signed distance before meshing, "
+                 "clipped so that no voxel changes side; 0 for none (default: half the "
+                 "largest voxel spacing)");
+  bool keep_slices = false;
+  app.add_flag("--keep-slices", keep_slices,
+               "Do not realign a stack's slices on the LV pool's centroids before resampling");
+  bool uniform_sizes = false;
+  app.add_flag("--uniform-sizes", uniform_sizes,
+               "Do not bound the sizes by the local wall thickness (thin walls may perforate)");
   bool non_manifold = false;
   app.add_flag("--non-manifold", non_manifold, "Do not refine until the boundary is manifold");
-  app.add_option("--resample", resample, "Resample to isotropic voxels of this size (mm) first");
+  app.add_option("--resample", resample,
+                 "Resample to isotropic voxels of this size (mm) first, by shape (each label's "
+                 "signed distance interpolated); default for anisotropic images (a slice gap "
+                 "over 1.5 times the in-plane spacing): the smallest spacing, at least 1 mm");
 
   return tool.run(argc, argv, [&] {
     using namespace heart;
@@ -85,6 +98,8 @@ int main(int argc, char** argv) {
     c.lloyd = has("lloyd");
     c.odt = has("odt");
     c.manifold = !non_manifold;
+    c.thin_wall_sizing = !uniform_sizes;
+    o.align_slices = !keep_slices;
     if (smoothing_mm) {
       if (*smoothing_mm < 0) fail_input("--smoothing must not be negative");
       c.smoothing = *smoothing_mm * units::mm;
@@ -102,6 +117,7 @@ int main(int argc, char** argv) {
     io::write_surface(out.add(surfaces_path), m.surfaces.surfaces);
     write_rings(out.add(rings_path), m.labelled.mesh.points, m.surfaces.rings);
     if (!quality_path.empty()) io::write_csv(out.add(quality_path), quality_table(m));
+    if (!labels_out.empty()) io::write_image(out.add(labels_out), m.meshed_labels);
     out.commit();
   });
 }

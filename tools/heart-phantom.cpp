@@ -2,6 +2,8 @@
 #include <spdlog/spdlog.h>
 #include <Eigen/Geometry>
 
+#include <optional>
+
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
@@ -48,9 +50,15 @@ int main(int argc, char** argv) {
       "--land-beam H: the Land et al. 2015 beam at spacing H mm, mesh.vtu + surfaces.vtp.\n"
       "--slab LxWxH: a box of tetrahedra with a uniform fibre (for Eikonal checks).\n"
       "--beating DIR: a two-chamber heart beating by an analytic affine motion (cavity volumes\n"
-      "known exactly), as the inputs heart-volumes takes.",
+      "known exactly), as the inputs heart-volumes takes.\n"
+      "--segmentation: the heart as real end-diastolic label maps show it: an open base (no\n"
+      "cap: a 4 mm basal plate with the valve openings), the mitral and aortic openings\n"
+      "touching (one opening of two lobes), an RV free wall of 2.5 mm (--rv-wall; 0 for none,\n"
+      "as ACDC-style maps have it); with --voxel 1.5,1.5,8 --slice-shift 2 a short-axis stack\n"
+      "misaligned by breath-holds.",
       "  heart-phantom -o phantom.mha --voxel 1\n"
       "  heart-phantom -o cine.nii.gz --voxel 1.5,1.5,8 --rotate 20 --volumes volumes.csv\n"
+      "  heart-phantom -o sax.nii.gz --segmentation --voxel 1.5,1.5,8 --slice-shift 2\n"
       "  heart-phantom --land-ellipsoid --resolution 2 -o land.vtu --surfaces land_surfaces.vtp\n"
       "  heart-phantom --land-beam 0.25 -o beam.vtu --surfaces beam_surfaces.vtp\n"
       "  heart-phantom --slab 20x7x3 --spacing 0.5 --fibre 1,0,0 -o slab.vtu\n"
@@ -71,6 +79,16 @@ int main(int argc, char** argv) {
   app.add_option("--rotate", rotate_deg, "Rotate the image grid by this angle (deg) about (1,1,1)");
   app.add_option("--labels", labels_text, "Label values, e.g. myo=1,lv=2,rv=3");
   app.add_option("--volumes", volumes_path, "CSV of the exact cavity and wall volumes");
+  bool segmentation = false;
+  std::optional<double> rv_wall_mm;
+  double slice_shift_mm = 0;
+  unsigned seed = 1;
+  app.add_flag("--segmentation", segmentation,
+               "Open base, touching mitral and aortic openings, 2.5 mm RV free wall");
+  app.add_option("--rv-wall", rv_wall_mm, "RV free wall thickness in mm (0: no RV myocardium)");
+  app.add_option("--slice-shift", slice_shift_mm,
+                 "Shift each slice in its plane by up to this many mm (breath-hold misalignment)");
+  app.add_option("--seed", seed, "Seed of the slice shifts")->capture_default_str();
   app.add_flag("--land-ellipsoid", land, "Write the Land 2015 truncated ellipsoid mesh");
   app.add_option("--land-beam", beam_spacing_mm,
                  "Write the Land 2015 beam (10 x 1 x 1 mm) at this spacing in mm, with surfaces "
@@ -120,7 +138,15 @@ int main(int argc, char** argv) {
       io::write_tet_mesh(out.add(output), m);
       spdlog::info("slab: {} tetrahedra, {} points", m.tets.size(), m.points.cols());
     } else {
-      phantom::BiventricularShape shape;
+      phantom::BiventricularShape shape =
+          segmentation ? phantom::segmentation_like() : phantom::BiventricularShape{};
+      if (rv_wall_mm) {
+        if (!(*rv_wall_mm >= 0 && *rv_wall_mm <= 10))
+          fail_input("--rv-wall {}: expected 0 to 10 mm", *rv_wall_mm);
+        shape.rv_wall = *rv_wall_mm * units::mm;
+      }
+      if (!(slice_shift_mm >= 0 && slice_shift_mm <= 10))
+        fail_input("--slice-shift {}: expected 0 to 10 mm", slice_shift_mm);
       shape.scale = scale;
       if (!(scale > 0)) fail_input("--scale must be positive");
       phantom::Labels labels;
@@ -132,7 +158,8 @@ int main(int argc, char** argv) {
           Eigen::AngleAxisd(rotate_deg * M_PI / 180, Eigen::Vector3d(1, 1, 1).normalized())
               .toRotationMatrix();
       const Image img = phantom::biventricular_image(
-          shape, labels, parse_triplet(voxel, ',', "--voxel") * units::mm, direction);
+          shape, labels, parse_triplet(voxel, ',', "--voxel") * units::mm, direction,
+          slice_shift_mm * units::mm, seed);
       io::write_image(out.add(output), img);
       const auto v = phantom::volumes(shape);
       spdlog::info(

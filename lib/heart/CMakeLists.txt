@@ -24,6 +24,7 @@ add_library(heart STATIC
   fibres/laplace.cpp
   fibres/rule_based.cpp
   image/displacement_field.cpp
+  image/distance_transform.cpp
   io/csv.cpp
   io/files.cpp
   io/image_files.cpp
@@ -63,8 +64,10 @@ add_library(heart STATIC
 # CGAL in its own small library: its headers are slow to compile and want -frounding-math.
 add_library(heart_cgal STATIC mesh/image_mesher.cpp)
 target_include_directories(heart_cgal PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>)
+# It calls back into heart (mesh and image operations): a cycle of static libraries, which
+# CMake links by repeating them.
 target_link_libraries(heart_cgal PUBLIC CGAL::CGAL CGAL::CGAL_ImageIO Eigen3::Eigen fmt::fmt
-                      ${VTK_LIBRARIES})
+                      ${VTK_LIBRARIES} heart)
 
 target_include_directories(heart PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>

@@ -30,9 +30,35 @@ MeshingCriteria with_size(MeshingCriteria c, double h) {
 
 HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& source) {
   HeartMesh out;
-  if (o.resample) image = resample_labels(image, *o.resample);
+  const double h_in_min = image.spacing.minCoeff(), h_in_max = image.spacing.maxCoeff();
+  if (o.resample) {
+    image = resample_labels(image, *o.resample);
+  } else if (h_in_max > 1.5 * h_in_min) {
+    // A stack of thick slices: interpolated by shape first, or its steps reach the mesh.
+    const double h = std::max(h_in_min, 1e-3);
+    spdlog::info(
+        "voxels of {:.2f} x {:.2f} x {:.2f} mm: labels interpolated by shape to {:.2f} mm "
+        "(--resample to choose)",
+        image.spacing[0] / units::mm, image.spacing[1] / units::mm,
+        image.spacing[2] / units::mm, h / units::mm);
+    std::vector<Eigen::Vector2d> shift;
+    if (o.align_slices) {
+      shift = slice_misalignment(image, o.labels.lv);
+      double worst = 0;
+      for (const auto& d : shift)
+        worst = std::max(worst, d.cwiseProduct(image.spacing.head<2>()).norm());
+      out.slice_shift_max = worst;
+      spdlog::info(
+          "slices aligned on the LV pool's centroids (a quadratic along the stack): largest "
+          "shift {:.2f} mm (--keep-slices not to)",
+          worst / units::mm);
+    }
+    image = resample_labels(image, h, shift);
+  }
   out.preprocess = preprocess_labels(image, o.labels, source);
+  out.meshed_labels = image;
   const double voxel = image.spacing.prod();
+  out.voxel_volume = voxel;
   std::size_t n_myo = 0, n_lv = 0, n_rv = 0;
   for (float v : image.data) {
     n_myo += v == o.labels.myocardium;
@@ -49,6 +75,10 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
     double h = std::cbrt(n_myo * voxel / (0.2 * target));
     // Cells much smaller than a voxel resolve nothing the image holds.
     const double h_min = 0.5 * image.spacing.minCoeff();
+    // The count goes as h^b: b = -3 where the volume fills with cells, nearer -1 where
+    // surfaces and thin walls hold most of them. b is taken from the last two runs.
+    double b = -3, last_h = 0, last_n = 0;
+    constexpr int kRuns = 6;
     for (int run = 1;; ++run) {
       if (h < h_min)
         fail_input(
@@ -63,14 +93,37 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
       spdlog::info("meshing run {}: size {:.2f} mm gave {} tetrahedra (target {})", run,
                    h / units::mm, n, target);
       if (std::abs(n / target - 1) < 0.10) break;
-      if (run == 4) {
+      if (run == kRuns) {
         if (std::abs(n / target - 1) < 0.25) break;
         fail_input(
             "--target-cells {}: the closest mesh has {} tetrahedra; the target cannot "
             "be met within 25% for this image (its voxels or thin walls limit the sizes)",
             *o.target_cells, n);
       }
-      h *= std::cbrt(n / target);
+      if (last_n > 0 && std::abs(std::log(h / last_h)) > 1e-3) {
+        const double slope = std::log(n / last_n) / std::log(h / last_h);
+        if (n > target && h > last_h && slope > -0.1) {
+          // Larger sizes no longer remove cells: the thin walls, sized by their thickness,
+          // hold them. This is the smallest mesh that keeps them closed.
+          out.thin_wall_floor = true;
+          // The smaller of the two sizes (as many cells, a closer surface elsewhere).
+          out.criteria = with_size(o.criteria, last_h);
+          out.labelled = mesh_labelled_image(image, o.labels.myocardium, out.criteria);
+          out.meshing_runs = run + 1;
+          spdlog::warn(
+              "--target-cells {}: the image's thin walls and the cavities' curvature hold "
+              "{} tetrahedra whatever the size elsewhere (cells no larger than the wall is "
+              "thick, facets within {:.2f} mm of the surface); meshed with those",
+              *o.target_cells, out.labelled.mesh.tets.size(),
+              out.criteria.facet_distance / units::mm);
+          break;
+        }
+        b = std::clamp(slope, -3.0, -0.3);
+      }
+      last_h = h;
+      last_n = n;
+      // At most a factor of two per run, so that a poor slope cannot throw the size away.
+      h *= std::clamp(std::pow(target / n, 1 / b), 0.5, 2.0);
     }
   } else {
     out.labelled = mesh_labelled_image(image, o.labels.myocardium, out.criteria);
@@ -103,7 +156,12 @@ io::Table quality_table(const HeartMesh& m) {
       {"inverted", double(q.inverted)},
       {"cell_size_mm", m.criteria.cell_size / mm},
       {"meshing_runs", double(m.meshing_runs)},
+      {"target_held_by_thin_walls", double(m.thin_wall_floor)},
       {"rings", double(m.surfaces.rings.size())},
+      {"LV_openings_split", double(m.surfaces.lv_openings.split)},
+      {"RV_openings_split", double(m.surfaces.rv_openings.split)},
+      {"LV_perforations", double(m.surfaces.lv_openings.perforations)},
+      {"RV_perforations", double(m.surfaces.rv_openings.perforations)},
       {"LV_cavity_mesh_mL", m.mesh_lv / mL},
       {"LV_cavity_labels_mL", m.label_lv / mL},
       {"RV_cavity_mesh_mL", m.mesh_rv / mL},
@@ -118,6 +176,8 @@ io::Table quality_table(const HeartMesh& m) {
       {"filled_hole_voxels", double(m.preprocess.filled_hole_voxels)},
       {"sealed_leaks", double(m.preprocess.sealed_leaks)},
       {"sealed_voxels", double(m.preprocess.sealed_voxels)},
+      {"thickened_wall_voxels", double(m.preprocess.thickened_voxels)},
+      {"slice_shift_max_mm", m.slice_shift_max / mm},
   };
   return io::quantity_table(rows);
 }
@@ -134,6 +194,22 @@ void log_quality(const HeartMesh& m) {
   for (const auto& r : m.surfaces.rings)
     spdlog::info("ring {}: {} nodes, {:.1f} mm^2", valve_name(r.valve), r.nodes.size(),
                  r.area / (mm * mm));
+  for (const auto& [name, r] : {std::pair{"LV", &m.surfaces.lv_openings},
+                                 std::pair{"RV", &m.surfaces.rv_openings}}) {
+    if (r->split)
+      spdlog::info(
+          "the {} has one opening for both its valves ({:.1f} mm wide): split by a chord of "
+          "{:.1f} mm {}",
+          name, r->split_width / mm, r->split_chord / mm,
+          r->split_by_landmarks ? "between the nodes nearer each landmark"
+                                : "at its narrowest (give --landmarks to place it)");
+    if (r->perforations)
+      spdlog::warn(
+          "the {} endocardium has {} perforations ({:.1f} mm^2 in all) where the meshed wall "
+          "did not close; the cavity closes them; more cells (--target-cells) would close "
+          "them in the mesh",
+          name, r->perforations, r->perforation_area / (mm * mm));
+  }
   spdlog::info(
       "cavities (mesh surfaces closed at the rings / label voxels, valve channels "
       "included): LV {:.1f} / {:.1f} mL, RV {:.1f} / {:.1f} mL",
@@ -148,6 +224,9 @@ void log_quality(const HeartMesh& m) {
         "label clean-up: {} fragment voxels removed, {} hole voxels filled, {} leaks "
         "sealed ({} voxels)",
         p.removed_fragment_voxels, p.filled_hole_voxels, p.sealed_leaks, p.sealed_voxels);
+  if (p.thickened_voxels)
+    spdlog::info("walls of one voxel thickened outward to two: {} voxels ({:.1f} mL)",
+                 p.thickened_voxels, p.thickened_voxels * m.voxel_volume / mL);
 }
 
 }  // namespace heart

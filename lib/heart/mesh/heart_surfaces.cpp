@@ -1,6 +1,7 @@
 #include "heart/mesh/heart_surfaces.h"
 
 #include <Eigen/Geometry>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
@@ -72,8 +73,83 @@ std::vector<ValveLandmark> read_landmarks(const std::filesystem::path& path) {
 
 namespace {
 
+ValveRing make_ring(const Points& x, std::vector<int> nodes) {
+  ValveRing v{kNoValve, std::move(nodes), 0, Eigen::Vector3d::Zero()};
+  for (int n : v.nodes) v.centre += x.col(n);
+  v.centre /= static_cast<double>(v.nodes.size());
+  Eigen::Vector3d area = Eigen::Vector3d::Zero();
+  const auto& r = v.nodes;
+  for (std::size_t k = 0; k < r.size(); ++k)
+    area += (x.col(r[k]) - v.centre).cross(x.col(r[(k + 1) % r.size()]) - v.centre) / 2;
+  v.area = area.norm();
+  return v;
+}
+
+// One opening holding both valves of a ventricle (an open base: the mitral and aortic
+// openings touch along the aorto-mitral continuity) is cut by a chord between two of its
+// nodes into two rings, each closed by that chord (their closing fans together close the
+// opening exactly). With landmarks of both valves, the cut is the one that best separates
+// the nodes nearer each; without, it is the shortest chord whose two arcs each hold at least
+// a quarter of the perimeter: the waist between the opening's two lobes when it has them.
+std::vector<ValveRing> split_opening(const Points& x, const ValveRing& opening,
+                                     const std::vector<const ValveLandmark*>& marks,
+                                     int inflow, const char* name, OpeningReport& report) {
+  const auto& loop = opening.nodes;
+  const int n = static_cast<int>(loop.size());
+  if (n < 6) fail_input("the {} opening has only {} nodes: too few to split in two", name, n);
+  std::vector<double> s(n + 1, 0.0);  // arc length to node k
+  for (int k = 0; k < n; ++k) s[k + 1] = s[k] + (x.col(loop[(k + 1) % n]) - x.col(loop[k])).norm();
+  const double perimeter = s[n];
+  double width = 0;
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) width = std::max(width, (x.col(loop[a]) - x.col(loop[b])).norm());
+  int best_i = -1, best_j = -1;
+  double best = 1e300;
+  const bool by_landmarks = marks.size() >= 2;
+  std::vector<int> near_inflow(n, 0), prefix(n + 1, 0);
+  if (by_landmarks) {
+    for (int k = 0; k < n; ++k) {
+      double d_in = 1e300, d_out = 1e300;
+      for (const auto* m : marks)
+        (m->valve == inflow ? d_in : d_out) =
+            std::min(m->valve == inflow ? d_in : d_out, (m->position - x.col(loop[k])).norm());
+      near_inflow[k] = d_in <= d_out;
+      prefix[k + 1] = prefix[k] + near_inflow[k];
+    }
+  }
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 2; j < n; ++j) {
+      const double arc = s[j] - s[i];
+      if (by_landmarks) {
+        // Arc i..j the inflow valve's, the rest the outflow's (or the other way round):
+        // count the nodes on the wrong side.
+        const int in_arc = prefix[j] - prefix[i], arc_nodes = j - i;
+        const int out_arc = prefix[n] - in_arc, rest = n - arc_nodes;
+        const double wrong = std::min((arc_nodes - in_arc) + out_arc, in_arc + (rest - out_arc));
+        const double cost = wrong + (x.col(loop[i]) - x.col(loop[j])).norm() / width;
+        if (cost < best) best = cost, best_i = i, best_j = j;
+      } else {
+        if (arc < perimeter / 4 || perimeter - arc < perimeter / 4) continue;
+        const double chord = (x.col(loop[i]) - x.col(loop[j])).norm();
+        if (chord < best) best = chord, best_i = i, best_j = j;
+      }
+    }
+  if (best_i < 0) fail_input("the {} opening cannot be split in two", name);
+  std::vector<int> a(loop.begin() + best_i, loop.begin() + best_j + 1), b;
+  for (int k = best_j; k != best_i; k = (k + 1) % n) b.push_back(loop[k]);
+  b.push_back(loop[best_i]);
+  const double chord = (x.col(loop[best_i]) - x.col(loop[best_j])).norm();
+  report.split = true;
+  report.split_chord = chord;
+  report.split_width = width;
+  report.split_by_landmarks = by_landmarks;
+  return {make_ring(x, std::move(a)), make_ring(x, std::move(b))};
+}
+
 std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& faces,
-                                const char* name, const std::string& source) {
+                                const char* name, int inflow, int outflow,
+                                const std::vector<ValveLandmark>& landmarks,
+                                const std::string& source, OpeningReport& report) {
   RepairedSurface r =
       repair_surface(x, faces, 0.0, fmt::format("{} ({} endocardium)", source, name));
   if (r.cavity.rings.empty())
@@ -82,16 +158,7 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
         "(the blood pool must reach the outside there)",
         source, name);
   std::vector<ValveRing> out;
-  for (auto& ring : r.cavity.rings) {
-    ValveRing v{kNoValve, ring, 0, Eigen::Vector3d::Zero()};
-    for (int n : ring) v.centre += x.col(n);
-    v.centre /= static_cast<double>(ring.size());
-    Eigen::Vector3d area = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k < ring.size(); ++k)
-      area += (x.col(ring[k]) - v.centre).cross(x.col(ring[(k + 1) % ring.size()]) - v.centre) / 2;
-    v.area = area.norm();
-    out.push_back(std::move(v));
-  }
+  for (auto& ring : r.cavity.rings) out.push_back(make_ring(x, std::move(ring)));
   // Tiny openings (under 5% of the largest) that touch a larger one at a vertex are a pinch
   // of its rim in the mesh: splice them into it, so each valve is one loop.
   std::sort(out.begin(), out.end(),
@@ -116,13 +183,32 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
       break;
     }
   }
-  if (out.size() > 2) {
-    std::string areas;
-    for (const auto& v : out) areas += fmt::format(" {:.1f}", v.area / (units::mm * units::mm));
+  // Perforations: openings under 2% of the largest, where the meshed wall did not close
+  // (the labels' own leaks were sealed before meshing). The cavity's closing fans cover
+  // them; they are reported, and larger ones refused below.
+  while (out.size() > 1 && out.back().area < 0.02 * out.front().area) {
+    ++report.perforations;
+    report.perforation_area += out.back().area;
+    out.pop_back();
+  }
+  auto areas = [&] {
+    std::string a;
+    for (const auto& v : out) a += fmt::format(" {:.1f}", v.area / (units::mm * units::mm));
+    return a;
+  };
+  for (const auto& v : out) spdlog::debug("{} opening: {:.1f} mm^2 at ({:.1f}, {:.1f}, {:.1f}) mm", name, v.area / (units::mm * units::mm), v.centre.x() / units::mm, v.centre.y() / units::mm, v.centre.z() / units::mm);
+  if (out.size() > 2)
     fail_input(
         "{}: the {} endocardium has {} openings (areas{} mm^2), expected the two valves; "
         "a thin wall may be perforated: seal it in the label map",
-        source, name, out.size(), areas);
+        source, name, out.size(), areas());
+  std::vector<const ValveLandmark*> marks;
+  for (const auto& l : landmarks)
+    if (l.valve == inflow || l.valve == outflow) marks.push_back(&l);
+  if (out.size() == 1) {
+    const ValveRing whole = out.front();
+    out = split_opening(x, whole, marks, inflow, name, report);
+    if (out.front().area < out.back().area) std::swap(out.front(), out.back());
   }
   return out;
 }
@@ -280,12 +366,13 @@ HeartSurfaces tag_heart_surfaces(const LabelledMesh& m, const HeartLabels& label
     if (present && out.by_tag[tag].empty())
       fail_input("{}: the {} blood pool never touches the myocardium", source, name);
   if (has_lv) {
-    auto r = rings_of(x, out.by_tag[1], "LV", source);
+    auto r = rings_of(x, out.by_tag[1], "LV", kMitral, kAortic, landmarks, source, out.lv_openings);
     assign_valves(r, kMitral, kAortic, landmarks);
     out.rings.insert(out.rings.end(), r.begin(), r.end());
   }
   if (has_rv) {
-    auto r = rings_of(x, out.by_tag[2], "RV", source);
+    auto r = rings_of(x, out.by_tag[2], "RV", kTricuspid, kPulmonary, landmarks, source,
+                      out.rv_openings);
     assign_valves(r, kTricuspid, kPulmonary, landmarks);
     out.rings.insert(out.rings.end(), r.begin(), r.end());
   }

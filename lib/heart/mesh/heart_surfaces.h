@@ -5,7 +5,9 @@
 //
 // Rules. Valves: in each ventricle the opening of larger area (of its closing fan) is the
 // inflow valve (mitral, tricuspid), the other the outflow valve (aortic, pulmonary), unless
-// landmarks name them (each ring takes the valve of its ventricle's nearest landmark). Base:
+// landmarks name them (each ring takes the valve of its ventricle's nearest landmark). A
+// single opening (an open base, where the two valves touch) is split in two by a chord:
+// the two rings share its end nodes, and each ring's closing segment is the chord. Base:
 // a face against the outside is base (4) when its outward normal is within 45 degrees of the
 // long axis u (apex to the rings' barycentre) and it lies no lower along u than 1 mm below the
 // lowest ring node; the other outside faces are epicardium (3). The apex is the outside vertex
@@ -40,11 +42,21 @@ struct ValveRing {
   Eigen::Vector3d centre;
 };
 
+// How a ventricle's openings were read: one opening holding both valves split in two, and
+// perforations (openings under 2% of the largest) left to the cavity's closing fan.
+struct OpeningReport {
+  bool split = false, split_by_landmarks = false;
+  double split_chord = 0, split_width = 0;  // m: the cut, and the opening's widest extent
+  int perforations = 0;
+  double perforation_area = 0;  // m^2
+};
+
 struct HeartSurfaces {
   SurfaceMesh surfaces;  // cell tag; point mesh_point_id, valve
   std::vector<ValveRing> rings;
   Eigen::Vector3d apex, long_axis;
   std::vector<Triangle> by_tag[5];  // mesh point ids, outward from the myocardium
+  OpeningReport lv_openings, rv_openings;
 };
 
 // InputError (naming source) for: no faces against a pool label present in the image (the

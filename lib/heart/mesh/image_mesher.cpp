@@ -14,6 +14,7 @@
 #include <CGAL/make_mesh_3.h>
 #include <CGAL/refine_mesh_3.h>
 
+#include <spdlog/spdlog.h>
 #include <vtkImageData.h>
 #include <vtkImageGaussianSmooth.h>
 #include <vtkNew.h>
@@ -28,6 +29,7 @@
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
+#include "heart/image/distance_transform.h"
 #include "heart/mesh/tet_mesh_ops.h"
 
 namespace heart {
@@ -70,6 +72,24 @@ void number_for_locality(std::vector<Eigen::Vector3d>& pts, std::vector<Tetrahed
   for (std::size_t c = 0; c < tets.size(); ++c) tets[c] = keyed[c].second;
 }
 
+// A size (in CGAL's mm) that is `uniform` but no more than `per_thickness` times the wall's
+// local thickness at the point (nearest voxel), and never below `floor`.
+struct WallSizing {
+  const std::vector<float>* thickness;  // m per voxel; empty: uniform
+  std::array<int, 3> n;
+  Eigen::Vector3d spacing_mm;
+  double uniform, floor, per_thickness;
+  double operator()(const K::Point_3& p, int, const Domain::Index&) const {
+    if (thickness->empty()) return uniform;
+    int idx[3];
+    for (int a = 0; a < 3; ++a)
+      idx[a] = std::clamp(static_cast<int>(std::lround(p[a] / spacing_mm[a])), 0, n[a] - 1);
+    const float t = (*thickness)[(static_cast<std::size_t>(idx[2]) * n[1] + idx[1]) * n[0] + idx[0]];
+    if (!std::isfinite(t)) return uniform;
+    return std::clamp(per_thickness * t / units::mm, floor, uniform);
+  }
+};
+
 }  // namespace
 
 LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteria& c) {
@@ -82,47 +102,95 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   for (float l : img.data)
     if (l < 0 || l > 255 || l != std::floor(l))
       fail_input("label {} is not an integer in 0..255", l);
-  // The myocardium's indicator, smoothed by a Gaussian of sigma (so that voxel staircases
-  // and sharp rims do not pinch the surface), meshed as the 0.5 level set: a two-material
-  // interface. Meshing all labels instead puts three-label junctions (myocardium, pool,
-  // outside) at every valve rim and RV insertion, where CGAL 5.5, without feature protection
-  // for images, pinches the boundary.
-  vtkNew<vtkImageData> indicator;
-  indicator->SetDimensions(img.size[0], img.size[1], img.size[2]);
-  indicator->AllocateScalars(VTK_FLOAT, 1);
-  auto* ind = static_cast<float*>(indicator->GetScalarPointer());
-  for (std::size_t v = 0; v < img.voxels(); ++v) ind[v] = img.data[v] == myo ? 1.0f : 0.0f;
-  const double sigma =
-      c.smoothing >= 0 ? c.smoothing : std::max(1e-3, 0.8 * img.spacing.maxCoeff());
-  vtkNew<vtkImageGaussianSmooth> smooth;
-  smooth->SetInputData(indicator);
-  smooth->SetDimensionality(3);
-  smooth->SetStandardDeviations(sigma / img.spacing[0], sigma / img.spacing[1],
-                                sigma / img.spacing[2]);
-  smooth->SetRadiusFactors(3, 3, 3);
-  if (sigma > 0) smooth->Update();
-  const float* smoothed =
-      sigma > 0 ? static_cast<const float*>(smooth->GetOutput()->GetScalarPointer()) : ind;
+  // The myocardium's signed distance (positive inside), meshed as its zero level set: a
+  // two-material interface. Meshing all labels instead puts three-label junctions
+  // (myocardium, pool, outside) at every valve rim and RV insertion, where CGAL 5.5, without
+  // feature protection for images, pinches the boundary. A signed distance rather than the
+  // smoothed indicator: a Gaussian of sigma 1.2 mm on the indicator takes a wall of two
+  // 1.5 mm voxels below its 0.5 level and perforates it, while the distance's ridge stays
+  // at the wall's half thickness. Its light smoothing (against the voxel staircase) is
+  // clipped so that no voxel changes side: no wall the labels hold can open.
+  std::vector<unsigned char> mask(img.voxels());
+  for (std::size_t v = 0; v < img.voxels(); ++v) mask[v] = img.data[v] == myo;
+  const double h_max = img.spacing.maxCoeff(), h_min = img.spacing.minCoeff();
+  const std::vector<float> phi = signed_distance(mask, img.size, img.spacing, 8 * h_max);
+  // Two smoothings: sigma (default max(1 mm, 0.8 x the largest spacing), as the indicator's
+  // was, for a smooth surface the mechanics can deform) where walls are thick, and half a
+  // voxel where they are thin (under four voxels), blended in between: the stronger one
+  // flattens a two-voxel wall's ridge toward the clip and let CGAL perforate it.
+  const double sigma = c.smoothing >= 0 ? c.smoothing : std::max(1e-3, 0.8 * h_max);
+  const double sigma_thin = std::min(sigma, 0.5 * h_max);
+  auto gaussian = [&](double s) {
+    if (s <= 0) return phi;
+    vtkNew<vtkImageData> field;
+    field->SetDimensions(img.size[0], img.size[1], img.size[2]);
+    field->AllocateScalars(VTK_FLOAT, 1);
+    std::copy(phi.begin(), phi.end(), static_cast<float*>(field->GetScalarPointer()));
+    vtkNew<vtkImageGaussianSmooth> smooth;
+    smooth->SetInputData(field);
+    smooth->SetDimensionality(3);
+    smooth->SetStandardDeviations(s / img.spacing[0], s / img.spacing[1], s / img.spacing[2]);
+    smooth->SetRadiusFactors(3, 3, 3);
+    smooth->Update();
+    const float* f = static_cast<const float*>(smooth->GetOutput()->GetScalarPointer());
+    return std::vector<float>(f, f + img.voxels());
+  };
+  const std::vector<float> strong = gaussian(sigma);
+  const std::vector<float> light = sigma_thin < sigma ? gaussian(sigma_thin) : strong;
+  // Thickness for the blend and the sizes below (balls painted up to 4 voxels, or the sizes).
+  const std::vector<float> thickness = local_thickness(
+      mask, phi, img.size, img.spacing,
+      std::max({4 * h_max, c.facet_size * 1.01, c.cell_size * 1.01}));
+  // Values in mm, as CGAL's frame; every voxel at least a quarter voxel on its own side.
+  const float keep = static_cast<float>(0.25 * h_min / units::mm);
+  std::vector<float> level(img.voxels());
+  for (std::size_t v = 0; v < img.voxels(); ++v) {
+    const double t = std::isfinite(thickness[v]) ? thickness[v] : 1e9;
+    const double w = std::clamp((t - 2 * h_max) / (2 * h_max), 0.0, 1.0);  // 1: thick
+    const float f = static_cast<float>((w * strong[v] + (1 - w) * light[v]) / units::mm);
+    level[v] = mask[v] ? std::max(f, keep) : std::min(f, -keep);
+  }
 
   // CGAL works in mm on an axis-aligned grid with its origin at voxel 0.
   _image* raw = _createImage(img.size[0], img.size[1], img.size[2], 1, img.spacing[0] / units::mm,
                              img.spacing[1] / units::mm, img.spacing[2] / units::mm, 4, WK_FLOAT,
                              SGN_UNKNOWN);
   if (!raw) fail_runtime("cannot allocate the CGAL image");
-  std::copy(smoothed, smoothed + img.voxels(), static_cast<float*>(raw->data));
+  std::copy(level.begin(), level.end(), static_cast<float*>(raw->data));
   CGAL::Image_3 image(raw);
 
   CGAL::get_default_random() = CGAL::Random(0);
   CGAL::Random rng(0);
   Domain domain = Domain::create_gray_image_mesh_domain(
-      image, CGAL::parameters::iso_value = 0.5, CGAL::parameters::value_outside = 0.0,
+      image, CGAL::parameters::iso_value = 0.0,
+      CGAL::parameters::value_outside = -8 * h_max / units::mm,
       CGAL::parameters::relative_error_bound = 1e-6, CGAL::parameters::p_rng = &rng);
   namespace p = CGAL::parameters;
   const double mm = units::mm;
-  Criteria criteria(p::facet_angle = c.facet_angle_deg, p::facet_size = c.facet_size / mm,
-                    p::facet_distance = c.facet_distance / mm,
+  // Sizes as fields: no larger than the local wall thickness, so that a wall thinner than the
+  // sizes asked for is sampled densely enough on both its sides (a coarse restricted
+  // Delaunay surface of a thin sheet joins them and perforates it). Twice the thickness was
+  // tried: it perforated the 2.5 mm wall at 20k (docs/meshing.md).
+  if (c.thin_wall_sizing && spdlog::should_log(spdlog::level::debug)) {
+    std::vector<float> in;
+    for (std::size_t v = 0; v < mask.size(); ++v)
+      if (mask[v]) in.push_back(thickness[v]);
+    std::sort(in.begin(), in.end());
+    spdlog::debug("local thickness (mm) of the myocardium's voxels: 1% {:.2f}, 10% {:.2f}, median {:.2f}",
+                  in[in.size() / 100] / mm, in[in.size() / 10] / mm, in[in.size() / 2] / mm);
+  }
+  const std::vector<float> no_sizing;
+  const std::vector<float>* sizing = c.thin_wall_sizing ? &thickness : &no_sizing;
+  const WallSizing facet_size{sizing, img.size, img.spacing / mm, c.facet_size / mm,
+                              0.5 * h_min / mm, 1.0};
+  const WallSizing facet_distance{sizing, img.size, img.spacing / mm, c.facet_distance / mm,
+                                  0.05 * h_min / mm, c.facet_distance / c.facet_size};
+  const WallSizing cell_size{sizing, img.size, img.spacing / mm, c.cell_size / mm,
+                             0.5 * h_min / mm, 1.0};
+  Criteria criteria(p::facet_angle = c.facet_angle_deg, p::facet_size = facet_size,
+                    p::facet_distance = facet_distance,
                     p::cell_radius_edge_ratio = c.cell_radius_edge_ratio,
-                    p::cell_size = c.cell_size / mm);
+                    p::cell_size = cell_size);
   // Seeds from every connected component of the image (CGAL's default initial points shoot
   // rays from the bounding box's centre and find nothing when that centre is in a cavity).
   C3t3 c3t3;
@@ -133,7 +201,7 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
       std::streambuf* saved = std::cout.rdbuf(sink.rdbuf());
       ~Silence() { std::cout.rdbuf(saved); }
     } silence;
-    initialize_triangulation_from_gray_image(c3t3, domain, image, criteria, 0.5f, float());
+    initialize_triangulation_from_gray_image(c3t3, domain, image, criteria, 0.0f, float());
   }
   if (c3t3.triangulation().number_of_vertices() == 0)
     fail_input("no myocardium found to seed the mesh (label {})", myo);

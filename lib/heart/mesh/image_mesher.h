@@ -1,6 +1,6 @@
 #pragma once
-// Tetrahedral meshing of the myocardium of a labelled image with CGAL Mesh_3: the 0.5 level set
-// of its smoothed indicator (a gray-image domain), seeded from the image's components, with
+// Tetrahedral meshing of the myocardium of a labelled image with CGAL Mesh_3: the zero level
+// set of its lightly smoothed signed distance (a gray-image domain), seeded from the image's components, with
 // the label found across each boundary face. Sequential, seeded, no time limits: the same
 // image gives the same mesh.
 #include <vector>
@@ -18,8 +18,10 @@ struct MeshingCriteria {
   double cell_size = 3e-3;  // m
   bool perturb = true, exude = true, lloyd = false, odt = false;
   bool manifold = true;  // refine until the myocardium's boundary is a manifold
-  // m, Gaussian standard deviation on the myocardium's indicator; negative: automatic,
-  // max(1 mm, 0.8 x the largest voxel spacing), which thick slices need.
+  // Facet and cell sizes bounded by the local wall thickness (so thin walls stay closed).
+  bool thin_wall_sizing = true;
+  // m, Gaussian standard deviation on the myocardium's signed distance (clipped so that no
+  // voxel changes side); negative: automatic, half the largest voxel spacing.
   double smoothing = -1;
 };
 

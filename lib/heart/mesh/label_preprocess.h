@@ -5,8 +5,13 @@
 // 2. fill holes: background not connected to the image's border becomes myocardium;
 // 3. seal leaks: a blood pool may touch the outside only at its valve openings, the two
 //    largest patches of pool voxels face-adjacent to the background; smaller patches (a wall
-//    thinner than a voxel, common next to the aortic root) are turned into myocardium.
+//    thinner than a voxel, common next to the aortic root) are turned into myocardium;
+// 4. thicken walls of one voxel (a 2.5 mm RV free wall at 1.5 mm): they grow outward to two,
+//    so that the meshed surface can keep them closed; the cavities are not touched.
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "heart/image/image.h"
 #include "heart/mesh/heart_surfaces.h"
@@ -18,6 +23,7 @@ struct PreprocessReport {
   std::size_t filled_hole_voxels = 0;
   int sealed_leaks = 0;  // contact patches sealed
   std::size_t sealed_voxels = 0;
+  std::size_t thickened_voxels = 0;  // background made myocardium to thicken thin walls
   bool has_lv = false, has_rv = false;
 };
 
@@ -25,7 +31,16 @@ struct PreprocessReport {
 PreprocessReport preprocess_labels(Image& image, const HeartLabels& labels,
                                    const std::string& source);
 
-// Nearest-neighbour resampling to an isotropic grid of `spacing` (same origin and direction).
-Image resample_labels(const Image& image, double spacing);
+// Shape-based resampling to an isotropic grid of `spacing` (same origin and direction): each
+// label's signed distance interpolated, the largest wins.
+// slice_shift (voxel units, per slice k; empty for none): where slice k's content is to be
+// read from, as slice_misalignment finds it.
+Image resample_labels(const Image& image, double spacing,
+                      const std::vector<Eigen::Vector2d>& slice_shift = {});
+
+// In-plane misalignment of the slices (k) of a stack, as breath-holds leave it: the offset of
+// each slice's LV-pool centroid from a quadratic through them all (so a tilted or gently
+// curved long axis is kept), in voxel units. Zero where too little pool is seen.
+std::vector<Eigen::Vector2d> slice_misalignment(const Image& image, int lv_label);
 
 }  // namespace heart
