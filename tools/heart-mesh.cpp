@@ -64,6 +64,10 @@ int main(int argc, char** argv) {
                  "Gaussian sigma (mm) on the myocardium's signed distance before meshing, "
                  "clipped so that no voxel changes side; 0 for none (default: half the "
                  "largest voxel spacing)");
+  double rv_wall_mm = 0;
+  app.add_option("--rv-wall", rv_wall_mm,
+                 "Synthesise an RV free wall this thick (mm) around the RV pool where it meets "
+                 "the background, for label maps without RV myocardium (ACDC, M&Ms)");
   bool keep_slices = false;
   app.add_flag("--keep-slices", keep_slices,
                "Do not realign a stack's slices on the LV pool's centroids before resampling");
@@ -100,6 +104,9 @@ int main(int argc, char** argv) {
     c.manifold = !non_manifold;
     c.thin_wall_sizing = !uniform_sizes;
     o.align_slices = !keep_slices;
+    if (!(rv_wall_mm >= 0 && rv_wall_mm <= 10))
+      fail_input("--rv-wall {}: expected 0 to 10 mm", rv_wall_mm);
+    o.rv_wall = rv_wall_mm * units::mm;
     if (smoothing_mm) {
       if (*smoothing_mm < 0) fail_input("--smoothing must not be negative");
       c.smoothing = *smoothing_mm * units::mm;

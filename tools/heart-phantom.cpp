@@ -148,6 +148,9 @@ int main(int argc, char** argv) {
       if (!(slice_shift_mm >= 0 && slice_shift_mm <= 10))
         fail_input("--slice-shift {}: expected 0 to 10 mm", slice_shift_mm);
       shape.scale = scale;
+      const Eigen::Vector3d spacing = parse_triplet(voxel, ',', "--voxel") * units::mm;
+      // A stack's basal-most slice of myocardium is the plate: at least a slice thick.
+      if (shape.open_base) shape.plate = std::max(shape.plate, spacing.z() / scale);
       if (!(scale > 0)) fail_input("--scale must be positive");
       phantom::Labels labels;
       if (!labels_text.empty()) {
@@ -157,9 +160,8 @@ int main(int argc, char** argv) {
       const Eigen::Matrix3d direction =
           Eigen::AngleAxisd(rotate_deg * M_PI / 180, Eigen::Vector3d(1, 1, 1).normalized())
               .toRotationMatrix();
-      const Image img = phantom::biventricular_image(
-          shape, labels, parse_triplet(voxel, ',', "--voxel") * units::mm, direction,
-          slice_shift_mm * units::mm, seed);
+      const Image img = phantom::biventricular_image(shape, labels, spacing, direction,
+                                                     slice_shift_mm * units::mm, seed);
       io::write_image(out.add(output), img);
       const auto v = phantom::volumes(shape);
       spdlog::info(

@@ -88,10 +88,10 @@ TEST(Fibres, TransmuralRulesInTheSeptumAndRvFreeWall) {
     EXPECT_GT(n, 0) << x0;
     return n ? s / n : -1;
   };
-  EXPECT_GT(mean_e(-37e-3, -34e-3), 0.7);     // LV free wall, epicardial side
-  EXPECT_LT(mean_e(-30e-3, -27e-3), 0.3);     // LV free wall, endocardial side
-  EXPECT_LT(mean_e(27e-3, 30e-3), 0.3);       // septum, LV side
-  EXPECT_GT(mean_e(34e-3, 37e-3), 0.7);       // septum, RV side
+  EXPECT_GT(mean_e(-37e-3, -34e-3), 0.7);  // LV free wall, epicardial side
+  EXPECT_LT(mean_e(-30e-3, -27e-3), 0.3);  // LV free wall, endocardial side
+  EXPECT_LT(mean_e(27e-3, 30e-3), 0.3);    // septum, LV side
+  EXPECT_GT(mean_e(34e-3, 37e-3), 0.7);    // septum, RV side
   // (The meshed wall runs 75.5-79.5 mm: its surfaces lie at the label voxels' faces.)
   EXPECT_LT(mean_e(75.5e-3, 77.0e-3), 0.45);  // RV free wall, endocardial side
   EXPECT_GT(mean_e(78.0e-3, 80.5e-3), 0.55);  // RV free wall, epicardial side

@@ -35,7 +35,8 @@ TEST(DistanceTransform, MatchesBruteForceOnAnAnisotropicGrid) {
               if (mask[(c * n[1] + b) * n[0] + a])
                 best = std::min(best, std::pow((a - i) * h[0], 2) + std::pow((b - j) * h[1], 2) +
                                           std::pow((c - k) * h[2], 2));
-        ASSERT_NEAR(d2[(k * n[1] + j) * n[0] + i], best, 1e-4 * (1 + best)) << i << " " << j << " " << k;
+        ASSERT_NEAR(d2[(k * n[1] + j) * n[0] + i], best, 1e-4 * (1 + best))
+            << i << " " << j << " " << k;
       }
 }
 

@@ -13,6 +13,7 @@
 #include "heart/io/image_files.h"
 #include "heart/io/vtk_files.h"
 #include "heart/mesh/tet_mesh_ops.h"
+#include "heart/phantom/biventricular.h"
 #include "support/test_support.h"
 
 using namespace heart;
@@ -242,4 +243,158 @@ TEST_F(HeartMesh, BadInput) {
   expect_refused((m_->dir / "phantom.mha").string() + " --labels myo=1,lv=1",
                  "three different values");
   expect_refused("/nonexistent.mha", "no such file");
+}
+
+// What real end-diastolic label maps have (issue 22): an open base whose mitral and aortic
+// openings touch, an RV free wall of 2.5 mm (one or two 1.5 mm voxels), or none at all.
+class SegmentationLike : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(test::temp_dir());
+    const auto d = dir_->string();
+    for (const auto& [name, extra] :
+         {std::pair{"seg", "--voxel 1.5"}, std::pair{"nowall", "--voxel 1.5 --rv-wall 0"},
+          std::pair{"stack", "--voxel 1.5,1.5,8 --slice-shift 2"}}) {
+      const auto r =
+          test::run_tool("heart-phantom", fmt::format("-q -o {0}/{1}.mha --segmentation {2} "
+                                                      "--volumes {0}/{1}_exact.csv",
+                                                      d, name, extra));
+      ASSERT_EQ(r.exit_code, 0) << r.err;
+    }
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  struct Result {
+    fs::path dir;
+    std::map<std::string, double> q;
+    std::string log;
+  };
+  static Result mesh(const std::string& image, const std::string& args) {
+    Result out{test::temp_dir(), {}, {}};
+    const auto r = test::run_tool("heart-mesh",
+                                  fmt::format("{0}/{1}.mha {3} -o {2}/m.vtu --surfaces {2}/s.vtp "
+                                              "--quality {2}/q.csv",
+                                              dir_->string(), image, out.dir.string(), args));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    out.log = r.err;
+    if (r.exit_code != 0) return out;
+    const io::Table q = io::read_csv(out.dir / "q.csv");
+    const auto values = q.numbers("value");
+    for (std::size_t i = 0; i < values.size(); ++i) out.q[q.text("quantity")[i]] = values[i];
+    return out;
+  }
+  static double exact(const std::string& image, const char* column) {
+    return io::read_csv(*dir_ / (image + "_exact.csv")).numbers(column)[0];
+  }
+  static void expect_four_rings(const fs::path& d) {
+    const auto rings = io::read_polylines(d / "rings.vtp");
+    std::vector<double> valves = rings.cell_data.at("valve").values;
+    std::sort(valves.begin(), valves.end());
+    EXPECT_EQ(valves, (std::vector<double>{1, 2, 3, 4}));
+  }
+  static fs::path* dir_;
+};
+fs::path* SegmentationLike::dir_ = nullptr;
+
+TEST_F(SegmentationLike, FourRingsClosedWallsAndVolumesAtEveryTarget) {
+  // Measured (1.5 mm voxels): 10k is held at about 14k cells by the thin wall (LV -4.9%),
+  // 20k, 40k, 80k within 1.5%.
+  for (int target : {10000, 20000, 40000, 80000}) {
+    SCOPED_TRACE(target);
+    const Result m = mesh("seg", fmt::format("--target-cells {}", target));
+    if (m.q.empty()) continue;
+    expect_four_rings(m.dir);
+    EXPECT_EQ(m.q.at("LV_openings_split"), 1);  // mitral and aortic: one opening
+    EXPECT_EQ(m.q.at("RV_openings_split"), 0);
+    EXPECT_EQ(m.q.at("LV_perforations"), 0);
+    EXPECT_EQ(m.q.at("RV_perforations"), 0);
+    EXPECT_GT(m.q.at("min_dihedral_deg"), 5);
+    EXPECT_EQ(m.q.at("inverted"), 0);
+    const double tol = target == 10000 ? 0.06 : 0.03;
+    EXPECT_NEAR(m.q.at("LV_cavity_mesh_mL") / exact("seg", "LV_cavity_mL"), 1, tol);
+    EXPECT_NEAR(m.q.at("RV_cavity_mesh_mL") / exact("seg", "RV_cavity_mL"), 1, tol);
+    const double n = m.q.at("tetrahedra");
+    if (m.q.at("target_held_by_thin_walls") == 1) {
+      EXPECT_LT(n, 1.6 * target);
+      EXPECT_NE(m.log.find("thin walls"), std::string::npos);
+    } else {
+      EXPECT_NEAR(n / target, 1, 0.25);
+    }
+    EXPECT_GT(m.q.at("thickened_wall_voxels"), 0);  // the 2.5 mm wall's one-voxel stretches
+  }
+}
+
+TEST_F(SegmentationLike, SameLabelsSameMesh) {
+  const Result a = mesh("seg", "-q --target-cells 20000"),
+               b = mesh("seg", "-q --target-cells 20000");
+  for (const char* f : {"m.vtu", "s.vtp", "rings.vtp"})
+    EXPECT_EQ(test::read_text(a.dir / f), test::read_text(b.dir / f)) << f;
+}
+
+TEST_F(SegmentationLike, LandmarksPlaceTheSplitOfAMergedOpening) {
+  // Landmarks at the phantom's mitral (-9, -3) and aortic openings, swapped: the rings follow.
+  const phantom::BiventricularShape s = phantom::segmentation_like();
+  const Eigen::Vector2d m = s.valves[0].centre / units::mm, a = s.valves[1].centre / units::mm;
+  const fs::path d = test::temp_dir();
+  std::ofstream(d / "l.csv") << fmt::format(
+      "valve,x_mm,y_mm,z_mm\naortic,{},{},14\nmitral,{},{},14\n", m.x(), m.y(), a.x(), a.y());
+  const Result r =
+      mesh("seg", fmt::format("--target-cells 20000 --landmarks {}", (d / "l.csv").string()));
+  ASSERT_FALSE(r.q.empty());
+  EXPECT_NE(r.log.find("between the nodes nearer each landmark"), std::string::npos) << r.log;
+  const auto rings = io::read_polylines(r.dir / "rings.vtp");
+  for (std::size_t l = 0; l < rings.lines.size(); ++l) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k + 1 < rings.lines[l].size(); ++k)
+      c += rings.points.col(rings.lines[l][k]);
+    c /= static_cast<double>(rings.lines[l].size() - 1);
+    const int valve = static_cast<int>(rings.cell_data.at("valve").values[l]);
+    const Eigen::Vector2d at = c.head<2>() / units::mm;
+    if (valve == 1) {
+      EXPECT_LT((at - a).norm(), (at - m).norm());  // "mitral" at the aortic lobe
+    } else if (valve == 2) {
+      EXPECT_LT((at - m).norm(), (at - a).norm());
+    }
+  }
+}
+
+TEST_F(SegmentationLike, RvFreeWallSynthesisedWhenTheLabelsHaveNone) {
+  // ACDC-style: no RV myocardium, so the RV pool meets the background; --rv-wall grows one.
+  const Result r = mesh("nowall", "--target-cells 20000 --rv-wall 2.5");
+  ASSERT_FALSE(r.q.empty());
+  expect_four_rings(r.dir);
+  EXPECT_GT(r.q.at("synthetic_RV_wall_voxels"), 1000);
+  EXPECT_NE(r.log.find("RV free wall synthesised"), std::string::npos);
+  EXPECT_EQ(r.q.at("RV_openings_split"), 1);  // no RV plate: the whole RV base is open
+  EXPECT_EQ(r.q.at("RV_perforations"), 0);
+  EXPECT_NEAR(r.q.at("RV_cavity_mesh_mL") / exact("nowall", "RV_cavity_mL"), 1, 0.03);
+  EXPECT_NEAR(r.q.at("LV_cavity_mesh_mL") / exact("nowall", "LV_cavity_mL"), 1, 0.03);
+}
+
+TEST_F(SegmentationLike, ShortAxisStackOfMisalignedEightMillimetreSlices) {
+  // 1.5 x 1.5 x 8 mm, slices shifted by up to 2 mm: realigned, interpolated by shape. Measured
+  // at 20k and 40k: LV -1.7/-1.1%... against the exact heart (the stack's own labels lose
+  // about 2%); 10k is held at 12.8k cells with LV -7%, and 80k perforates the RV wall
+  // (6.6 mm^2): docs/meshing.md.
+  for (int target : {20000, 40000}) {
+    SCOPED_TRACE(target);
+    const Result m = mesh("stack", fmt::format("--target-cells {}", target));
+    if (m.q.empty()) continue;
+    expect_four_rings(m.dir);
+    EXPECT_GT(m.q.at("slice_shift_max_mm"), 1.0);
+    EXPECT_EQ(m.q.at("LV_perforations") + m.q.at("RV_perforations"), 0);
+    EXPECT_GT(m.q.at("min_dihedral_deg"), 5);
+    EXPECT_NEAR(m.q.at("LV_cavity_mesh_mL") / exact("stack", "LV_cavity_mL"), 1, 0.05);
+    EXPECT_NEAR(m.q.at("RV_cavity_mesh_mL") / exact("stack", "RV_cavity_mL"), 1, 0.05);
+  }
+}
+
+TEST_F(SegmentationLike, RunawaySurfaceStopsAtTheVertexBound) {
+  const fs::path d = test::temp_dir();
+  const auto r = test::run_tool(
+      "heart-mesh", fmt::format("{0}/seg.mha --facet-distance 0.002 --facet-size 5 --cell-size 5 "
+                                "-o {1}/m.vtu --surfaces {1}/s.vtp",
+                                dir_->string(), d.string()));
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("meshing stopped at its bound"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(d / "m.vtu"));
 }

@@ -97,9 +97,8 @@ std::vector<float> signed_distance(const std::vector<unsigned char>& mask,
 namespace heart {
 
 std::vector<float> local_thickness(const std::vector<unsigned char>& mask,
-                                   const std::vector<float>& distance,
-                                   const std::array<int, 3>& n, const Eigen::Vector3d& h,
-                                   double cap) {
+                                   const std::vector<float>& distance, const std::array<int, 3>& n,
+                                   const Eigen::Vector3d& h, double cap) {
   const std::size_t nv = mask.size();
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> t(nv, 0.0f);

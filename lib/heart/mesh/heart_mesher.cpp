@@ -39,8 +39,8 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
     spdlog::info(
         "voxels of {:.2f} x {:.2f} x {:.2f} mm: labels interpolated by shape to {:.2f} mm "
         "(--resample to choose)",
-        image.spacing[0] / units::mm, image.spacing[1] / units::mm,
-        image.spacing[2] / units::mm, h / units::mm);
+        image.spacing[0] / units::mm, image.spacing[1] / units::mm, image.spacing[2] / units::mm,
+        h / units::mm);
     std::vector<Eigen::Vector2d> shift;
     if (o.align_slices) {
       shift = slice_misalignment(image, o.labels.lv);
@@ -55,8 +55,13 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
     }
     image = resample_labels(image, h, shift);
   }
-  out.preprocess = preprocess_labels(image, o.labels, source);
+  out.preprocess = preprocess_labels(image, o.labels, source, o.rv_wall);
   out.meshed_labels = image;
+  spdlog::debug(
+      "clean-up: {} fragment voxels, {} hole voxels, {} leaks sealed ({} voxels), {} "
+      "voxels thickened",
+      out.preprocess.removed_fragment_voxels, out.preprocess.filled_hole_voxels,
+      out.preprocess.sealed_leaks, out.preprocess.sealed_voxels, out.preprocess.thickened_voxels);
   const double voxel = image.spacing.prod();
   out.voxel_volume = voxel;
   std::size_t n_myo = 0, n_lv = 0, n_rv = 0;
@@ -177,6 +182,7 @@ io::Table quality_table(const HeartMesh& m) {
       {"sealed_leaks", double(m.preprocess.sealed_leaks)},
       {"sealed_voxels", double(m.preprocess.sealed_voxels)},
       {"thickened_wall_voxels", double(m.preprocess.thickened_voxels)},
+      {"synthetic_RV_wall_voxels", double(m.preprocess.rv_wall_voxels)},
       {"slice_shift_max_mm", m.slice_shift_max / mm},
   };
   return io::quantity_table(rows);
@@ -194,8 +200,8 @@ void log_quality(const HeartMesh& m) {
   for (const auto& r : m.surfaces.rings)
     spdlog::info("ring {}: {} nodes, {:.1f} mm^2", valve_name(r.valve), r.nodes.size(),
                  r.area / (mm * mm));
-  for (const auto& [name, r] : {std::pair{"LV", &m.surfaces.lv_openings},
-                                 std::pair{"RV", &m.surfaces.rv_openings}}) {
+  for (const auto& [name, r] :
+       {std::pair{"LV", &m.surfaces.lv_openings}, std::pair{"RV", &m.surfaces.rv_openings}}) {
     if (r->split)
       spdlog::info(
           "the {} has one opening for both its valves ({:.1f} mm wide): split by a chord of "
@@ -224,6 +230,11 @@ void log_quality(const HeartMesh& m) {
         "label clean-up: {} fragment voxels removed, {} hole voxels filled, {} leaks "
         "sealed ({} voxels)",
         p.removed_fragment_voxels, p.filled_hole_voxels, p.sealed_leaks, p.sealed_voxels);
+  if (p.rv_wall_voxels)
+    spdlog::info(
+        "RV free wall synthesised from the background around the RV pool: {} voxels "
+        "({:.1f} mL)",
+        p.rv_wall_voxels, p.rv_wall_voxels * m.voxel_volume / mL);
   if (p.thickened_voxels)
     spdlog::info("walls of one voxel thickened outward to two: {} voxels ({:.1f} mL)",
                  p.thickened_voxels, p.thickened_voxels * m.voxel_volume / mL);

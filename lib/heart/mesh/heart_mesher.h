@@ -18,7 +18,9 @@ struct HeartMeshOptions {
   MeshingCriteria criteria;
   std::optional<int> target_cells;  // sizes chosen to land within 25% of it
   std::optional<double> resample;   // m
-  bool align_slices = true;         // of a stack (anisotropic voxels), before its resampling
+  bool align_slices = true;
+  double rv_wall = 0;  // m; > 0: synthesise an RV free wall this thick         // of a stack
+                       // (anisotropic voxels), before its resampling
   std::vector<ValveLandmark> landmarks;
 };
 
@@ -33,7 +35,7 @@ struct HeartMesh {
   bool thin_wall_floor = false;  // the target was below what the thin walls need
   double label_lv = 0, label_rv = 0, mesh_lv = 0, mesh_rv = 0;  // cavity volumes, m^3
   double slice_shift_max = 0;  // m, the largest correction of a stack's slices
-  double voxel_volume = 0;                                       // of the image meshed, m^3
+  double voxel_volume = 0;     // of the image meshed, m^3
   Thickness lv_wall, rv_wall;
 };
 

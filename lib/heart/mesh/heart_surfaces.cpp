@@ -1,7 +1,7 @@
 #include "heart/mesh/heart_surfaces.h"
 
-#include <Eigen/Geometry>
 #include <spdlog/spdlog.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -92,8 +92,8 @@ ValveRing make_ring(const Points& x, std::vector<int> nodes) {
 // the nodes nearer each; without, it is the shortest chord whose two arcs each hold at least
 // a quarter of the perimeter: the waist between the opening's two lobes when it has them.
 std::vector<ValveRing> split_opening(const Points& x, const ValveRing& opening,
-                                     const std::vector<const ValveLandmark*>& marks,
-                                     int inflow, const char* name, OpeningReport& report) {
+                                     const std::vector<const ValveLandmark*>& marks, int inflow,
+                                     const char* name, OpeningReport& report) {
   const auto& loop = opening.nodes;
   const int n = static_cast<int>(loop.size());
   if (n < 6) fail_input("the {} opening has only {} nodes: too few to split in two", name, n);
@@ -102,7 +102,8 @@ std::vector<ValveRing> split_opening(const Points& x, const ValveRing& opening,
   const double perimeter = s[n];
   double width = 0;
   for (int a = 0; a < n; ++a)
-    for (int b = a + 1; b < n; ++b) width = std::max(width, (x.col(loop[a]) - x.col(loop[b])).norm());
+    for (int b = a + 1; b < n; ++b)
+      width = std::max(width, (x.col(loop[a]) - x.col(loop[b])).norm());
   int best_i = -1, best_j = -1;
   double best = 1e300;
   const bool by_landmarks = marks.size() >= 2;
@@ -196,7 +197,10 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
     for (const auto& v : out) a += fmt::format(" {:.1f}", v.area / (units::mm * units::mm));
     return a;
   };
-  for (const auto& v : out) spdlog::debug("{} opening: {:.1f} mm^2 at ({:.1f}, {:.1f}, {:.1f}) mm", name, v.area / (units::mm * units::mm), v.centre.x() / units::mm, v.centre.y() / units::mm, v.centre.z() / units::mm);
+  for (const auto& v : out)
+    spdlog::debug("{} opening: {:.1f} mm^2 at ({:.1f}, {:.1f}, {:.1f}) mm", name,
+                  v.area / (units::mm * units::mm), v.centre.x() / units::mm,
+                  v.centre.y() / units::mm, v.centre.z() / units::mm);
   if (out.size() > 2)
     fail_input(
         "{}: the {} endocardium has {} openings (areas{} mm^2), expected the two valves; "

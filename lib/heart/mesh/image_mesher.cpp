@@ -84,7 +84,8 @@ struct WallSizing {
     int idx[3];
     for (int a = 0; a < 3; ++a)
       idx[a] = std::clamp(static_cast<int>(std::lround(p[a] / spacing_mm[a])), 0, n[a] - 1);
-    const float t = (*thickness)[(static_cast<std::size_t>(idx[2]) * n[1] + idx[1]) * n[0] + idx[0]];
+    const float t =
+        (*thickness)[(static_cast<std::size_t>(idx[2]) * n[1] + idx[1]) * n[0] + idx[0]];
     if (!std::isfinite(t)) return uniform;
     return std::clamp(per_thickness * t / units::mm, floor, uniform);
   }
@@ -138,9 +139,9 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   const std::vector<float> strong = gaussian(sigma);
   const std::vector<float> light = sigma_thin < sigma ? gaussian(sigma_thin) : strong;
   // Thickness for the blend and the sizes below (balls painted up to 4 voxels, or the sizes).
-  const std::vector<float> thickness = local_thickness(
-      mask, phi, img.size, img.spacing,
-      std::max({4 * h_max, c.facet_size * 1.01, c.cell_size * 1.01}));
+  const std::vector<float> thickness =
+      local_thickness(mask, phi, img.size, img.spacing,
+                      std::max({4 * h_max, c.facet_size * 1.01, c.cell_size * 1.01}));
   // Values in mm, as CGAL's frame; every voxel at least a quarter voxel on its own side.
   const float keep = static_cast<float>(0.25 * h_min / units::mm);
   std::vector<float> level(img.voxels());
@@ -176,21 +177,25 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
     for (std::size_t v = 0; v < mask.size(); ++v)
       if (mask[v]) in.push_back(thickness[v]);
     std::sort(in.begin(), in.end());
-    spdlog::debug("local thickness (mm) of the myocardium's voxels: 1% {:.2f}, 10% {:.2f}, median {:.2f}",
-                  in[in.size() / 100] / mm, in[in.size() / 10] / mm, in[in.size() / 2] / mm);
+    spdlog::debug(
+        "local thickness (mm) of the myocardium's voxels: 1% {:.2f}, 10% {:.2f}, median {:.2f}",
+        in[in.size() / 100] / mm, in[in.size() / 10] / mm, in[in.size() / 2] / mm);
   }
   const std::vector<float> no_sizing;
   const std::vector<float>* sizing = c.thin_wall_sizing ? &thickness : &no_sizing;
-  const WallSizing facet_size{sizing, img.size, img.spacing / mm, c.facet_size / mm,
+  const WallSizing facet_size{sizing,           img.size, img.spacing / mm, c.facet_size / mm,
                               0.5 * h_min / mm, 1.0};
-  const WallSizing facet_distance{sizing, img.size, img.spacing / mm, c.facet_distance / mm,
-                                  0.05 * h_min / mm, c.facet_distance / c.facet_size};
-  const WallSizing cell_size{sizing, img.size, img.spacing / mm, c.cell_size / mm,
-                             0.5 * h_min / mm, 1.0};
+  const WallSizing facet_distance{sizing,
+                                  img.size,
+                                  img.spacing / mm,
+                                  c.facet_distance / mm,
+                                  0.05 * h_min / mm,
+                                  c.facet_distance / c.facet_size};
+  const WallSizing cell_size{sizing,           img.size,         img.spacing / mm,
+                             c.cell_size / mm, 0.5 * h_min / mm, 1.0};
   Criteria criteria(p::facet_angle = c.facet_angle_deg, p::facet_size = facet_size,
                     p::facet_distance = facet_distance,
-                    p::cell_radius_edge_ratio = c.cell_radius_edge_ratio,
-                    p::cell_size = cell_size);
+                    p::cell_radius_edge_ratio = c.cell_radius_edge_ratio, p::cell_size = cell_size);
   // Seeds from every connected component of the image (CGAL's default initial points shoot
   // rays from the bounding box's centre and find nothing when that centre is in a cavity).
   C3t3 c3t3;
@@ -205,11 +210,31 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   }
   if (c3t3.triangulation().number_of_vertices() == 0)
     fail_input("no myocardium found to seed the mesh (label {})", myo);
+  // A bound on the vertices, so that a surface that asks for ever more points (voxel-scale
+  // detail, a wrong spacing: one such run grew to 21.7 GB in 13 minutes) stops with a
+  // reason: 20 times what the uniform sizes would give, and at least 200,000 (about
+  // 200 MB of triangulation).
+  std::size_t myo_voxels = 0;
+  for (unsigned char m : mask) myo_voxels += m;
+  const double volume_mm3 = myo_voxels * img.spacing.prod() / (mm * mm * mm);
+  const double h_mm = std::min(c.facet_size, c.cell_size) / mm;
+  const auto max_vertices = static_cast<std::size_t>(
+      std::clamp(20 * volume_mm3 / (0.2 * h_mm * h_mm * h_mm) / 4, 5e4, 5e6));
+  CGAL::Mesh_error_code error = CGAL::CGAL_MESH_3_NO_ERROR;
   CGAL::refine_mesh_3(c3t3, domain, criteria, c.lloyd ? p::lloyd(p::time_limit = 0) : p::no_lloyd(),
                       c.odt ? p::odt(p::time_limit = 0) : p::no_odt(),
                       c.perturb ? p::perturb(p::time_limit = 0) : p::no_perturb(),
                       c.exude ? p::exude(p::time_limit = 0) : p::no_exude(),
-                      c.manifold ? p::manifold() : p::non_manifold());
+                      c.manifold ? p::manifold() : p::non_manifold(),
+                      p::mesh_3_options(p::maximal_number_of_vertices = max_vertices,
+                                        p::pointer_to_error_code = &error));
+  if (error == CGAL::CGAL_MESH_3_MAXIMAL_NUMBER_OF_VERTICES_REACHED)
+    fail_input(
+        "meshing stopped at its bound of {} vertices (20 times what sizes of {:.2f} mm need "
+        "for {:.0f} mL of myocardium, and at least 50,000): the label surface asks for far "
+        "more points than the sizes (a tiny --facet-distance, walls thinner than half a "
+        "voxel, or a wrong voxel spacing in the header)",
+        c3t3.triangulation().number_of_vertices(), h_mm, volume_mm3 / 1000);
 
   // Myocardial cells, vertices numbered in order of first use (deterministic: the
   // triangulation's iteration order is), then renumbered below.

@@ -1,8 +1,8 @@
 #pragma once
 // Tetrahedral meshing of the myocardium of a labelled image with CGAL Mesh_3: the zero level
-// set of its lightly smoothed signed distance (a gray-image domain), seeded from the image's components, with
-// the label found across each boundary face. Sequential, seeded, no time limits: the same
-// image gives the same mesh.
+// set of its lightly smoothed signed distance (a gray-image domain), seeded from the image's
+// components, with the label found across each boundary face. Sequential, seeded, no time limits:
+// the same image gives the same mesh.
 #include <vector>
 
 #include "heart/image/image.h"

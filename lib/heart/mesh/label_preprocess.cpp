@@ -1,7 +1,5 @@
 #include "heart/mesh/label_preprocess.h"
 
-#include <Eigen/Eigenvalues>
-#include <Eigen/QR>
 #include <vtkIdTypeArray.h>
 #include <vtkImageConnectivityFilter.h>
 #include <vtkImageData.h>
@@ -9,6 +7,8 @@
 #include <vtkNew.h>
 #include <vtkPointData.h>
 #include <vtkUnsignedCharArray.h>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 
 #include <algorithm>
 #include <cmath>
@@ -111,7 +111,7 @@ HeartAxis heart_axis(const Image& img, float pool) {
       for (int i = 0; i < n[0]; ++i)
         if (img.data[img.offset(i, j, k)] == pool) {
           const double t = (a.u.dot(position(i, j, k)) - plo) / (phi - plo);
-          low += t < 0.2, high += t > 0.8;
+          low += t<0.2, high += t> 0.8;
         }
   if (low > high) a.u = -a.u, std::swap(a.lo, a.hi), a.lo = -a.lo, a.hi = -a.hi;
   return a;
@@ -119,8 +119,8 @@ HeartAxis heart_axis(const Image& img, float pool) {
 
 }  // namespace
 
-PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels,
-                                   const std::string& source) {
+PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels, const std::string& source,
+                                   double rv_wall) {
   const auto& n = img.size;
   const std::size_t nv = img.voxels();
   PreprocessReport rep;
@@ -147,6 +147,29 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels,
     const auto c = components(mask_of(static_cast<float>(label)), n);
     for (std::size_t v = 0; v < nv; ++v)
       if (c.rank[v] > 1) img.data[v] = 0, ++rep.removed_fragment_voxels;
+  }
+  // 1b. No RV myocardium in the labels (ACDC-style maps): the free wall is the background
+  //     within rv_wall of the RV pool, below the pool's top along the long axis (the valve
+  //     openings stay open).
+  if (rv_wall > 0 && rep.has_rv) {
+    std::vector<unsigned char> rv(nv);
+    for (std::size_t v = 0; v < nv; ++v) rv[v] = img.data[v] == labels.rv;
+    const std::vector<float> d2 = squared_distance_to(rv, n, img.spacing);
+    const HeartAxis axis = heart_axis(img, rep.has_lv ? labels.lv : labels.rv);
+    double top = -1e300;
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i)
+          if (rv[img.offset(i, j, k)])
+            top = std::max(top, axis.u.dot(Eigen::Vector3d(i, j, k).cwiseProduct(img.spacing)));
+    for (int k = 0; k < n[2]; ++k)
+      for (int j = 0; j < n[1]; ++j)
+        for (int i = 0; i < n[0]; ++i) {
+          const std::size_t v = img.offset(i, j, k);
+          if (img.data[v] != 0 || d2[v] > rv_wall * rv_wall) continue;
+          if (axis.u.dot(Eigen::Vector3d(i, j, k).cwiseProduct(img.spacing)) > top) continue;
+          img.data[v] = static_cast<float>(labels.myocardium), ++rep.rv_wall_voxels;
+        }
   }
   // 2. Holes: background components away from the border.
   {
@@ -207,6 +230,26 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels,
       if (axis.height(centre[r] / static_cast<double>(c.sizes[r])) >= 0.75) keep[r] = 1, ++kept;
     if (kept == 0)
       for (std::size_t r = 0; r < std::min<std::size_t>(2, c.sizes.size()); ++r) keep[r] = 1;
+    // Pieces of a kept opening: patches that touch it through an edge or a corner (the top
+    // of an interpolated stack's opening is stepped, and falls apart into face-connected
+    // pieces; sealing them would put a lid with holes over the valve).
+    for (bool grew = true; grew;) {
+      grew = false;
+      for (int k = 0; k < n[2]; ++k)
+        for (int j = 0; j < n[1]; ++j)
+          for (int i = 0; i < n[0]; ++i) {
+            const int r = c.rank[img.offset(i, j, k)];
+            if (r == 0 || keep[r - 1]) continue;
+            for (int dz = -1; dz <= 1 && !keep[r - 1]; ++dz)
+              for (int dy = -1; dy <= 1 && !keep[r - 1]; ++dy)
+                for (int dx = -1; dx <= 1 && !keep[r - 1]; ++dx) {
+                  const int x = i + dx, y = j + dy, z = k + dz;
+                  if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) continue;
+                  const int q = c.rank[img.offset(x, y, z)];
+                  if (q > 0 && keep[q - 1]) keep[r - 1] = 1, grew = true;
+                }
+          }
+    }
     for (std::size_t v = 0; v < nv; ++v)
       if (c.rank[v] > 0 && !keep[c.rank[v] - 1])
         img.data[v] = static_cast<float>(labels.myocardium), ++rep.sealed_voxels;
@@ -229,7 +272,8 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels,
   {
     std::vector<unsigned char> pool(nv);
     for (std::size_t v = 0; v < nv; ++v)
-      pool[v] = (rep.has_lv && img.data[v] == labels.lv) || (rep.has_rv && img.data[v] == labels.rv);
+      pool[v] =
+          (rep.has_lv && img.data[v] == labels.lv) || (rep.has_rv && img.data[v] == labels.rv);
     const std::vector<float> d2 = squared_distance_to(pool, n, img.spacing);
     const double h = img.spacing.minCoeff(), reach = 2.01 * h;
     std::vector<std::size_t> grow;
@@ -312,53 +356,56 @@ Image resample_labels(const Image& img, double spacing,
         static_cast<int>(std::floor((img.size[a] - 1) * img.spacing[a] / spacing + 1e-9)) + 1;
   out.data.assign(out.voxels(), 0.0f);
   const auto& n = img.size;
-  parallel_for(static_cast<std::size_t>(out.size[2]), [&](std::size_t k0, std::size_t k1) {
-    for (int k = static_cast<int>(k0); k < static_cast<int>(k1); ++k)
-      for (int j = 0; j < out.size[1]; ++j)
-        for (int i = 0; i < out.size[0]; ++i) {
-          const double u[3] = {i * spacing / img.spacing[0], j * spacing / img.spacing[1],
-                               k * spacing / img.spacing[2]};
-          int lo[3];
-          double t[3];
-          for (int a = 0; a < 3; ++a) {
-            lo[a] = std::min(static_cast<int>(std::floor(u[a])), std::max(n[a] - 2, 0));
-            t[a] = n[a] > 1 ? u[a] - lo[a] : 0;
-          }
-          float best_value = values.front();
-          double best = -1e300;
-          // Bilinear within each of the two slices (each at its own shift), linear between.
-          struct Corner {
-            std::size_t offset;
-            double w;
-          };
-          Corner corners[8];
-          for (int s2 = 0; s2 < 2; ++s2) {
-            const int d = std::min(lo[2] + s2, n[2] - 1);
-            const double wz = s2 ? t[2] : 1 - t[2];
-            const Eigen::Vector2d sh =
-                slice_shift.empty() ? Eigen::Vector2d::Zero() : slice_shift[d];
-            int l2[2];
-            double t2[2];
-            for (int a = 0; a < 2; ++a) {
-              const double v = std::clamp(u[a] + sh[a], 0.0, n[a] - 1.0);
-              l2[a] = std::min(static_cast<int>(std::floor(v)), std::max(n[a] - 2, 0));
-              t2[a] = n[a] > 1 ? v - l2[a] : 0;
+  parallel_for(
+      static_cast<std::size_t>(out.size[2]),
+      [&](std::size_t k0, std::size_t k1) {
+        for (int k = static_cast<int>(k0); k < static_cast<int>(k1); ++k)
+          for (int j = 0; j < out.size[1]; ++j)
+            for (int i = 0; i < out.size[0]; ++i) {
+              const double u[3] = {i * spacing / img.spacing[0], j * spacing / img.spacing[1],
+                                   k * spacing / img.spacing[2]};
+              int lo[3];
+              double t[3];
+              for (int a = 0; a < 3; ++a) {
+                lo[a] = std::min(static_cast<int>(std::floor(u[a])), std::max(n[a] - 2, 0));
+                t[a] = n[a] > 1 ? u[a] - lo[a] : 0;
+              }
+              float best_value = values.front();
+              double best = -1e300;
+              // Bilinear within each of the two slices (each at its own shift), linear between.
+              struct Corner {
+                std::size_t offset;
+                double w;
+              };
+              Corner corners[8];
+              for (int s2 = 0; s2 < 2; ++s2) {
+                const int d = std::min(lo[2] + s2, n[2] - 1);
+                const double wz = s2 ? t[2] : 1 - t[2];
+                const Eigen::Vector2d sh =
+                    slice_shift.empty() ? Eigen::Vector2d::Zero() : slice_shift[d];
+                int l2[2];
+                double t2[2];
+                for (int a = 0; a < 2; ++a) {
+                  const double v = std::clamp(u[a] + sh[a], 0.0, n[a] - 1.0);
+                  l2[a] = std::min(static_cast<int>(std::floor(v)), std::max(n[a] - 2, 0));
+                  t2[a] = n[a] > 1 ? v - l2[a] : 0;
+                }
+                for (int c = 0; c < 4; ++c) {
+                  const int a = std::min(l2[0] + (c & 1), n[0] - 1),
+                            b = std::min(l2[1] + ((c >> 1) & 1), n[1] - 1);
+                  corners[4 * s2 + c] = {img.offset(a, b, d), wz * ((c & 1) ? t2[0] : 1 - t2[0]) *
+                                                                  ((c & 2) ? t2[1] : 1 - t2[1])};
+                }
+              }
+              for (std::size_t l = 0; l < values.size(); ++l) {
+                double f = 0;
+                for (const Corner& c : corners) f += c.w * phi[l][c.offset];
+                if (f > best) best = f, best_value = values[l];
+              }
+              out.data[out.offset(i, j, k)] = best_value;
             }
-            for (int c = 0; c < 4; ++c) {
-              const int a = std::min(l2[0] + (c & 1), n[0] - 1),
-                        b = std::min(l2[1] + ((c >> 1) & 1), n[1] - 1);
-              corners[4 * s2 + c] = {img.offset(a, b, d), wz * ((c & 1) ? t2[0] : 1 - t2[0]) *
-                                                              ((c & 2) ? t2[1] : 1 - t2[1])};
-            }
-          }
-          for (std::size_t l = 0; l < values.size(); ++l) {
-            double f = 0;
-            for (const Corner& c : corners) f += c.w * phi[l][c.offset];
-            if (f > best) best = f, best_value = values[l];
-          }
-          out.data[out.offset(i, j, k)] = best_value;
-        }
-  }, 1);
+      },
+      1);
   return out;
 }
 

@@ -1,7 +1,8 @@
 #pragma once
 // Clean-up of a labelled image before meshing, as real segmentations need it (VTK's image
 // filters do the connected components and resampling):
-// 1. keep the largest connected component of each label (the rest becomes background);
+// 1. keep the largest connected component of each label (the rest becomes background), and
+//    with --rv-wall, grow an RV free wall out of the background around the RV pool;
 // 2. fill holes: background not connected to the image's border becomes myocardium;
 // 3. seal leaks: a blood pool may touch the outside only at its valve openings, the two
 //    largest patches of pool voxels face-adjacent to the background; smaller patches (a wall
@@ -23,13 +24,16 @@ struct PreprocessReport {
   std::size_t filled_hole_voxels = 0;
   int sealed_leaks = 0;  // contact patches sealed
   std::size_t sealed_voxels = 0;
-  std::size_t thickened_voxels = 0;  // background made myocardium to thicken thin walls
+  std::size_t thickened_voxels = 0;
+  std::size_t rv_wall_voxels = 0;  // background made the synthetic RV free wall  // background made
+                                   // myocardium to thicken thin walls
   bool has_lv = false, has_rv = false;
 };
 
 // InputError (naming source) if the myocardium label is absent or a pool never touches it.
+// rv_wall > 0 (m): synthesise the RV free wall that thick (labels without RV myocardium).
 PreprocessReport preprocess_labels(Image& image, const HeartLabels& labels,
-                                   const std::string& source);
+                                   const std::string& source, double rv_wall = 0);
 
 // Shape-based resampling to an isotropic grid of `spacing` (same origin and direction): each
 // label's signed distance interpolated, the largest wins.

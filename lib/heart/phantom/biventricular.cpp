@@ -142,8 +142,8 @@ Image biventricular_image(const BiventricularShape& s, const Labels& labels,
   for (int k = 0; k < img.size[2]; ++k)
     for (int j = 0; j < img.size[1]; ++j)
       for (int i = 0; i < img.size[0]; ++i)
-        img.data[img.offset(i, j, k)] = static_cast<float>(labels.of(
-            s.at(img.index_to_point(Eigen::Vector3d(i, j, k)) + direction * shift[k])));
+        img.data[img.offset(i, j, k)] = static_cast<float>(
+            labels.of(s.at(img.index_to_point(Eigen::Vector3d(i, j, k)) + direction * shift[k])));
   return img;
 }
 
