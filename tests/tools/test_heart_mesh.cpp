@@ -58,6 +58,14 @@ class HeartMesh : public ::testing::Test {
 };
 Meshed* HeartMesh::m_ = nullptr;
 
+// The mean of a closed polyline's nodes (its first node repeated last).
+Eigen::Vector3d ring_centre(const io::PolylineSet& rings, std::size_t l) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k + 1 < rings.lines[l].size(); ++k)
+    c += rings.points.col(rings.lines[l][k]);
+  return c / static_cast<double>(rings.lines[l].size() - 1);
+}
+
 void expect_refused(const std::string& args, const std::string& message) {
   const fs::path out = test::temp_dir();
   const auto r = test::run_tool(
@@ -194,10 +202,7 @@ TEST_F(HeartMesh, LandmarksNameTheValves) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto rings = io::read_polylines(d / "rings.vtp");
   for (std::size_t l = 0; l < rings.lines.size(); ++l) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k + 1 < rings.lines[l].size(); ++k)
-      c += rings.points.col(rings.lines[l][k]);
-    c /= static_cast<double>(rings.lines[l].size() - 1);
+    const Eigen::Vector3d c = ring_centre(rings, l);
     const int valve = static_cast<int>(rings.cell_data.at("valve").values[l]);
     if (valve == 1) {
       EXPECT_GT(c.x(), 5e-3);  // "mitral" now at the aortic channel (x = 14 mm)
@@ -343,10 +348,7 @@ TEST_F(SegmentationLike, LandmarksPlaceTheSplitOfAMergedOpening) {
   EXPECT_NE(r.log.find("between the nodes nearer each landmark"), std::string::npos) << r.log;
   const auto rings = io::read_polylines(r.dir / "rings.vtp");
   for (std::size_t l = 0; l < rings.lines.size(); ++l) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (std::size_t k = 0; k + 1 < rings.lines[l].size(); ++k)
-      c += rings.points.col(rings.lines[l][k]);
-    c /= static_cast<double>(rings.lines[l].size() - 1);
+    const Eigen::Vector3d c = ring_centre(rings, l);
     const int valve = static_cast<int>(rings.cell_data.at("valve").values[l]);
     const Eigen::Vector2d at = c.head<2>() / units::mm;
     if (valve == 1) {

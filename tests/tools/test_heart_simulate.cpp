@@ -202,26 +202,20 @@ std::map<std::string, double> summary_of(const fs::path& d) {
   return q;
 }
 
-}  // namespace
-
-TEST(HeartSimulate, PhantomBeatIsPhysiological) {
-  // The sample patient's pipeline on the phantom at about 20k tetrahedra, one default beat:
-  // DESIGN.md's physiology, all four phases in order in both ventricles, an ejection of
-  // 250-350 ms at a peak flow of 300-700 mL/s at 30 frames. Measured: LV EF 56.5%, peak
-  // 15.74 kPa, ejection 264 ms, 672 mL/s; RV EF 50.8%, 3.23 kPa.
-  const fs::path d = test::temp_dir();
-  run_sample_beat(d, "");
-  if (HasFatalFailure()) return;
+// DESIGN.md's physiology of a default beat (folder d of run_sample_beat), with the floors of
+// the RV pressure and the LV power and the stroke volumes' mismatch as arguments.
+void expect_physiological(const fs::path& d, double rv_kpa_min, double power_min,
+                          double sv_mismatch) {
   std::map<std::string, double> q = summary_of(d);
   EXPECT_GT(q["EF_LV"], 0.50);
   EXPECT_LT(q["EF_LV"], 0.65);
   EXPECT_GT(q["peak_P_LV_kPa"], 14);
   EXPECT_LT(q["peak_P_LV_kPa"], 18);
-  EXPECT_GT(q["peak_P_RV_kPa"], 3);
+  EXPECT_GT(q["peak_P_RV_kPa"], rv_kpa_min);
   EXPECT_LT(q["peak_P_RV_kPa"], 5);
   const double sv_lv = q["EDV_LV_mL"] - q["ESV_LV_mL"], sv_rv = q["EDV_RV_mL"] - q["ESV_RV_mL"];
-  EXPECT_LT(std::abs(sv_lv - sv_rv), 0.1 * sv_lv);
-  EXPECT_GT(q["power_LV_W"], 1);
+  EXPECT_LT(std::abs(sv_lv - sv_rv), sv_mismatch * sv_lv);
+  EXPECT_GT(q["power_LV_W"], power_min);
   EXPECT_LT(q["power_LV_W"], 2);
   EXPECT_LT(std::abs(q["volume_return_LV"]), 0.03);
   EXPECT_LT(std::abs(q["volume_return_RV"]), 0.03);
@@ -232,6 +226,19 @@ TEST(HeartSimulate, PhantomBeatIsPhysiological) {
   const io::Table o = io::read_csv(d / "o.csv");
   EXPECT_GT(o.numbers("LV_q_max_mL_s")[0], 300);
   EXPECT_LT(o.numbers("LV_q_max_mL_s")[0], 700);
+}
+
+}  // namespace
+
+TEST(HeartSimulate, PhantomBeatIsPhysiological) {
+  // The sample patient's pipeline on the phantom at about 20k tetrahedra, one default beat:
+  // DESIGN.md's physiology, all four phases in order in both ventricles, an ejection of
+  // 250-350 ms at a peak flow of 300-700 mL/s at 30 frames. Measured: LV EF 56.5%, peak
+  // 15.74 kPa, ejection 264 ms, 672 mL/s; RV EF 50.8%, 3.23 kPa.
+  const fs::path d = test::temp_dir();
+  run_sample_beat(d, "");
+  if (HasFatalFailure()) return;
+  expect_physiological(d, 3, 1, 0.1);
   const io::Table c = io::read_csv(d / "c.csv");
   for (const char* col : {"phase_LV", "phase_RV"}) {
     std::vector<std::string> seq;
@@ -257,22 +264,5 @@ TEST(HeartSimulate, SegmentationLikeAnatomyBeats) {
   const fs::path d = test::temp_dir();
   run_sample_beat(d, "--segmentation --voxel 1.5");
   if (HasFatalFailure()) return;
-  std::map<std::string, double> q = summary_of(d);
-  EXPECT_GT(q["EF_LV"], 0.50);
-  EXPECT_LT(q["EF_LV"], 0.65);
-  EXPECT_GT(q["peak_P_LV_kPa"], 14);
-  EXPECT_LT(q["peak_P_LV_kPa"], 18);
-  EXPECT_GT(q["peak_P_RV_kPa"], 2.8);
-  EXPECT_LT(q["peak_P_RV_kPa"], 5);
-  const double sv_lv = q["EDV_LV_mL"] - q["ESV_LV_mL"], sv_rv = q["EDV_RV_mL"] - q["ESV_RV_mL"];
-  EXPECT_LT(std::abs(sv_lv - sv_rv), 0.15 * sv_lv);
-  EXPECT_GT(q["power_LV_W"], 0.8);
-  EXPECT_LT(q["power_LV_W"], 2);
-  for (const char* v : {"LV", "RV"}) {
-    EXPECT_GT(q[fmt::format("ejection_time_{}_s", v)], 0.25) << v;
-    EXPECT_LT(q[fmt::format("ejection_time_{}_s", v)], 0.35) << v;
-  }
-  const io::Table o = io::read_csv(d / "o.csv");
-  EXPECT_GT(o.numbers("LV_q_max_mL_s")[0], 300);
-  EXPECT_LT(o.numbers("LV_q_max_mL_s")[0], 700);
+  expect_physiological(d, 2.8, 0.8, 0.15);
 }
