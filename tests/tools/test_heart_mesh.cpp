@@ -325,6 +325,12 @@ TEST_F(SegmentationLike, FourRingsClosedWallsAndVolumesAtEveryTarget) {
       EXPECT_NEAR(n / target, 1, 0.25);
     }
     EXPECT_GT(m.q.at("thickened_wall_voxels"), 0);  // the 2.5 mm wall's one-voxel stretches
+    // Cells through the walls below the valves (measured: LV 3, septum 3, RV 1 at 20k-80k).
+    EXPECT_GE(m.q.at("cells_through_RV_free_wall_min"), 1);
+    if (target >= 20000) {
+      EXPECT_GE(m.q.at("cells_through_LV_free_wall_min"), 2);
+      EXPECT_GE(m.q.at("cells_through_septum_min"), 2);
+    }
   }
 }
 

@@ -143,6 +143,21 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
       wall_thickness(x, out.surfaces.by_tag[3], {out.surfaces.by_tag[1], out.surfaces.by_tag[2]});
   out.lv_wall = th[0];
   out.rv_wall = th[1];
+  const auto& tag = out.surfaces.by_tag;
+  const auto& mesh = out.labelled.mesh;
+  // Each wall region between two surfaces; the other two surfaces mark its rims. Only well
+  // below the valves (10 mm or four cells under the lowest ring node): valve channels and
+  // the basal cap or plate are not walls, and their rounded rims mix the tags.
+  double lowest = 1e300;
+  for (const auto& r : out.surfaces.rings)
+    for (int v : r.nodes) lowest = std::min(lowest, out.surfaces.long_axis.dot(x.col(v)));
+  std::vector<char> counted(static_cast<std::size_t>(x.cols()));
+  for (Eigen::Index v = 0; v < x.cols(); ++v)
+    counted[v] = out.surfaces.long_axis.dot(x.col(v)) <
+                 lowest - std::max(10 * units::mm, 4 * out.criteria.cell_size);
+  out.layers_lv_wall = cells_through(mesh, tag[1], tag[3], {&tag[2], &tag[4]}, counted);
+  out.layers_septum = cells_through(mesh, tag[1], tag[2], {&tag[3], &tag[4]}, counted);
+  out.layers_rv_wall = cells_through(mesh, tag[2], tag[3], {&tag[1], &tag[4]}, counted);
   return out;
 }
 
@@ -177,6 +192,9 @@ io::Table quality_table(const HeartMesh& m) {
       {"RV_wall_min_mm", m.rv_wall.min / mm},
       {"RV_wall_mean_mm", m.rv_wall.mean / mm},
       {"RV_wall_max_mm", m.rv_wall.max / mm},
+      {"cells_through_LV_free_wall_min", double(m.layers_lv_wall)},
+      {"cells_through_septum_min", double(m.layers_septum)},
+      {"cells_through_RV_free_wall_min", double(m.layers_rv_wall)},
       {"removed_fragment_voxels", double(m.preprocess.removed_fragment_voxels)},
       {"filled_hole_voxels", double(m.preprocess.filled_hole_voxels)},
       {"sealed_leaks", double(m.preprocess.sealed_leaks)},
@@ -224,6 +242,10 @@ void log_quality(const HeartMesh& m) {
       "wall thickness: LV {:.1f}-{:.1f} mm (mean {:.1f}), RV {:.1f}-{:.1f} mm (mean {:.1f})",
       m.lv_wall.min / mm, m.lv_wall.max / mm, m.lv_wall.mean / mm, m.rv_wall.min / mm,
       m.rv_wall.max / mm, m.rv_wall.mean / mm);
+  spdlog::info(
+      "cells through the walls (fewest edges across, rims left out): LV free wall {}, "
+      "septum {}, RV free wall {}",
+      m.layers_lv_wall, m.layers_septum, m.layers_rv_wall);
   const auto& p = m.preprocess;
   if (p.removed_fragment_voxels || p.filled_hole_voxels || p.sealed_leaks)
     spdlog::warn(

@@ -37,6 +37,7 @@ struct HeartMesh {
   double slice_shift_max = 0;  // m, the largest correction of a stack's slices
   double voxel_volume = 0;     // of the image meshed, m^3
   Thickness lv_wall, rv_wall;
+  int layers_lv_wall = 0, layers_septum = 0, layers_rv_wall = 0;  // cells through, fewest
 };
 
 HeartMesh mesh_heart(Image image, const HeartMeshOptions& options, const std::string& source);

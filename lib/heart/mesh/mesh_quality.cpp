@@ -99,3 +99,44 @@ std::vector<Thickness> wall_thickness(const Points& x, const std::vector<Triangl
 }
 
 }  // namespace heart
+
+namespace heart {
+
+int cells_through(const TetMesh& mesh, const std::vector<Triangle>& from,
+                  const std::vector<Triangle>& to,
+                  const std::vector<const std::vector<Triangle>*>& others,
+                  const std::vector<char>& counted) {
+  const auto n = static_cast<std::size_t>(mesh.points.cols());
+  std::vector<std::vector<int>> adj(n);
+  for (const auto& t : mesh.tets)
+    for (int a = 0; a < 4; ++a)
+      for (int b = a + 1; b < 4; ++b) adj[t[a]].push_back(t[b]), adj[t[b]].push_back(t[a]);
+  for (auto& a : adj) {
+    std::sort(a.begin(), a.end());
+    a.erase(std::unique(a.begin(), a.end()), a.end());
+  }
+  std::vector<char> on_other(n, 0), on_from(n, 0);
+  for (const auto* s : others)
+    for (const auto& f : *s)
+      for (int v : f) on_other[v] = 1;
+  for (const auto& f : from)
+    for (int v : f) on_from[v] = 1;
+  // Breadth first from the target surface.
+  std::vector<int> hops(n, -1), queue;
+  for (const auto& f : to)
+    for (int v : f)
+      if (hops[v] < 0) hops[v] = 0, queue.push_back(v);
+  for (std::size_t q = 0; q < queue.size(); ++q)
+    for (int w : adj[queue[q]])
+      if (hops[w] < 0) hops[w] = hops[queue[q]] + 1, queue.push_back(w);
+  int best = 0;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!on_from[v] || on_other[v] || hops[v] <= 0) continue;
+    bool rim = false;
+    for (int w : adj[v]) rim = rim || on_other[w];
+    if (!rim && counted[v] && (best == 0 || hops[v] < best)) best = hops[v];
+  }
+  return best;
+}
+
+}  // namespace heart

@@ -26,3 +26,16 @@ std::vector<Thickness> wall_thickness(const Points& x, const std::vector<Triangl
                                       const std::vector<std::vector<Triangle>>& inners);
 
 }  // namespace heart
+
+namespace heart {
+
+// Cells through a wall: the fewest mesh edges from a vertex of surface `from` to one of
+// surface `to`, over the vertices of `from` that lie on no other surface of `others` and have
+// no edge to one (so that rims, where surfaces meet, do not count), and are `counted` (per
+// mesh vertex). 0 if none qualifies.
+int cells_through(const TetMesh& mesh, const std::vector<Triangle>& from,
+                  const std::vector<Triangle>& to,
+                  const std::vector<const std::vector<Triangle>*>& others,
+                  const std::vector<char>& counted);
+
+}  // namespace heart
