@@ -13,14 +13,18 @@ int main(int argc, char** argv) {
   heart::cli::Tool tool(
       "heart-mesh",
       "Tetrahedral mesh of the myocardium from a labelled image (.mha, .mhd, .nii, .nii.gz;\n"
-      "labels: 0 background, myocardium, LV and RV blood pools), with CGAL Mesh_3.\n"
-      "The image is cleaned first: the largest component of each label is kept, holes are\n"
-      "filled, and a pool touching the outside anywhere but its two largest openings (the\n"
-      "valves) is sealed with myocardium (reported). Writes mesh.vtu (cell region), surfaces.vtp\n"
-      "(cell tag: 1 LV endocardium, 2 RV endocardium, 3 epicardium, 4 base/other; point\n"
-      "mesh_point_id, valve) and rings.vtp (one closed polyline per valve: cell valve 1 mitral,\n"
-      "2 aortic, 3 tricuspid, 4 pulmonary). In each ventricle the larger opening is the inflow\n"
-      "valve unless --landmarks says otherwise. Coordinates in mm, in the image's LPS frame.",
+      "labels: 0 background, myocardium, LV and RV blood pools), with CGAL Mesh_3 on the\n"
+      "myocardium's signed distance. A stack of thick slices is realigned and interpolated by\n"
+      "shape first. The labels are cleaned: the largest component of each label is kept,\n"
+      "holes are filled, a pool touching the outside anywhere but its valve openings (the two\n"
+      "largest basal contacts) is sealed, walls one voxel thin are thickened to two, and with\n"
+      "--rv-wall an RV free wall is grown (all reported). Sizes are bounded by the local wall\n"
+      "thickness. Writes mesh.vtu (cell region), surfaces.vtp (cell tag: 1 LV endocardium, 2 RV\n"
+      "endocardium, 3 epicardium, 4 base/other; point mesh_point_id, valve) and rings.vtp (one\n"
+      "closed polyline per valve: cell valve 1 mitral, 2 aortic, 3 tricuspid, 4 pulmonary). In\n"
+      "each ventricle the larger opening is the inflow valve unless --landmarks says otherwise;\n"
+      "one opening holding both valves (an open base) is split in two by a chord.\n"
+      "Coordinates in mm, in the image's LPS frame.",
       "  heart-mesh phantom.mha -o mesh.vtu --surfaces surfaces.vtp --target-cells 80000\n"
       "  heart-mesh labels.nii.gz --labels myo=1,lv=2,rv=3 --cell-size 2.5 -o mesh.vtu \\\n"
       "             --surfaces surfaces.vtp --quality quality.csv");
