@@ -106,7 +106,10 @@ std::vector<ValveRing> split_opening(const Points& x, const ValveRing& opening,
       width = std::max(width, (x.col(loop[a]) - x.col(loop[b])).norm());
   int best_i = -1, best_j = -1;
   double best = 1e300;
-  const bool by_landmarks = marks.size() >= 2;
+  // Landmarks split the opening only when both of its valves have one.
+  const bool by_landmarks =
+      std::any_of(marks.begin(), marks.end(), [&](auto* m) { return m->valve == inflow; }) &&
+      std::any_of(marks.begin(), marks.end(), [&](auto* m) { return m->valve != inflow; });
   std::vector<int> near_inflow(n, 0), prefix(n + 1, 0);
   if (by_landmarks) {
     for (int k = 0; k < n; ++k) {
