@@ -50,7 +50,7 @@ CENTRE_RUN = $(1)/fine
 FINE_CENTRE = --fine-centre $(CAL)/ut$(1)/fine $(if $(filter-out 1,$(1)),--previous $(CAL)/ut$(shell expr $(1) - 1))
 $(CAL)/ut%/fine/params.yaml: $(CAL)/ut%/design.csv
 	mkdir -p $(@D) && cp $(CAL)/ut$*/runs/000/params.yaml $@
-$(CAL)/ut%/fine/status: $(CAL)/ut%/fine/params.yaml $(MODEL) $(ED_SURFACES)
+$(CAL)/ut%/fine/status: $(CAL)/ut%/fine/params.yaml $(MODEL) $(ED_SURFACES) $(call unloaded_of,$(MODEL))
 	$(call run_folder,$(CAL)/ut$*/fine,$(MODEL),$(ED_SURFACES))
 COARSE := $(CAL)/coarse
 SIGMA_MESH := $(COARSE)/activated.vtu
@@ -63,6 +63,8 @@ $(COARSE)/fibred.vtu: $(COARSE)/mesh.vtu $(COARSE)/surfaces.vtp
 	$(call heart_fibres,$<,$(COARSE)/surfaces.vtp,$@)
 $(COARSE)/activated.vtu $(COARSE)/activation.csv &: $(COARSE)/fibred.vtu $(ONSETS)
 	$(call heart_activate,$<,$(COARSE)/surfaces.vtp,$(COARSE)/activated.vtu,$(COARSE)/activation.csv)
+$(COARSE)/unloaded.vtu $(COARSE)/unload.csv &: $(COARSE)/activated.vtu $(COARSE)/surfaces.vtp $(PARAMS)
+	$(call heart_unload,$<,$(COARSE)/surfaces.vtp,$(PARAMS))
 endif
 
 # The run folders a study's design.csv lists (read when make starts: the loop below makes
@@ -81,7 +83,7 @@ endef
 $(foreach k,$(shell seq 2 $(UT_ITERATIONS)),$(eval $(call ut_iteration,$(k),$(shell expr $(k) - 1))))
 
 # runs/NNN/params.yaml come with design.csv.
-$(CAL)/ut%/status: $(CAL)/ut%/params.yaml $(SIGMA_MESH) $(SIGMA_SURFACES)
+$(CAL)/ut%/status: $(CAL)/ut%/params.yaml $(SIGMA_MESH) $(SIGMA_SURFACES) $(call unloaded_of,$(SIGMA_MESH))
 	$(call run_folder,$(CAL)/ut$*,$(SIGMA_MESH),$(SIGMA_SURFACES))
 
 .SECONDEXPANSION:
@@ -96,7 +98,7 @@ UT_CHECK = $(BIN)/heart-ut check $(1) --observed $(OBSERVED) --observe $(OBSERVE
 SUBMAKE = $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P)
 # '+': the sub-makes reach $(MAKE) through SUBMAKE, which make does not see as recursive; without
 # it they lose the jobserver and run their runs one at a time.
-$(CAL)/calibrated.yaml: $(PARAMS) $(OBSERVED) $(SIGMA_MESH) $(SIGMA_SURFACES) | $(CAL)
+$(CAL)/calibrated.yaml: $(PARAMS) $(OBSERVED) $(SIGMA_MESH) $(SIGMA_SURFACES) $(call unloaded_of,$(SIGMA_MESH)) $(call unloaded_of,$(MODEL)) | $(CAL)
 	+@k=1; while :; do \
 	  d=$(CAL)/ut$$k; $(SUBMAKE) $$d/design.csv || exit 1; \
 	  if [ $$k -gt 1 ]; then $(SUBMAKE) $(call CENTRE_RUN,$$d)/status || exit 1; \
@@ -112,7 +114,7 @@ $(CAL)/params.yaml: $(CAL)/calibrated.yaml
 $(CAL)/verify/params.yaml: $(CAL)/calibrated.yaml | $(CAL)/verify
 	cp $< $@.tmp && mv $@.tmp $@
 
-$(CAL)/verify/status: $(CAL)/verify/params.yaml $(MODEL) $(ED_SURFACES)
+$(CAL)/verify/status: $(CAL)/verify/params.yaml $(MODEL) $(ED_SURFACES) $(call unloaded_of,$(MODEL))
 	$(call run_folder,$(CAL)/verify,$(MODEL),$(ED_SURFACES))
 
 $(CAL)/errors.csv $(CAL)/curves.csv &: $(CAL)/verify/status $(OBSERVED)

@@ -22,7 +22,7 @@ $(SWEEP)/design.csv: $(PARAMS) $(SWEEP_SPACE)
 	  $(if $(PARAMS),--params $(PARAMS)) $(if $(SWEEP_SPACE),--space $(SWEEP_SPACE)) \
 	  $(if $(SWEEP_PARAMS),--parameters $(SWEEP_PARAMS)) -o $(SWEEP)
 
-$(SWEEP)/%/status: $(SWEEP)/%/params.yaml $(MODEL) $(ED_SURFACES)
+$(SWEEP)/%/status: $(SWEEP)/%/params.yaml $(MODEL) $(ED_SURFACES) $(call unloaded_of,$(MODEL))
 	$(call run_folder,$(SWEEP)/$*,$(MODEL),$(ED_SURFACES))
 
 $(SWEEP)/observations.csv: $(SWEEP)/design.csv $$(addsuffix /status,$$(call run_folders,$(SWEEP)))

@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "heart/beat/beat.h"
+#include "heart/beat/unloaded_reference.h"
 #include "heart/cli/output_files.h"
 #include "heart/cli/tool.h"
 #include "heart/core/error.h"
@@ -30,9 +31,10 @@ void keep_freed_memory() {
 }
 
 struct BeatArguments {
-  std::string params, series, summary;
+  std::string params, series, summary, reference, unload_start;
   int every = 1, beats = 1;
-  bool plain_p1 = false;
+  bool plain_p1 = false, unload = false;
+  double unload_tolerance_mm = 1e-3;
 };
 
 void run_beat(const BeatArguments& a, const std::string& mesh_path,
@@ -47,7 +49,25 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
   cli::OutputFiles out;
   beat::BeatOptions options;
   options.beats = a.beats;
-  options.plain_p1 = a.plain_p1;
+  options.model.plain_p1 = a.plain_p1;
+  // The stress-free reference: the mesh itself, a file, or unloaded here.
+  std::optional<Points> reference;
+  std::optional<beat::UnloadedReference> unloaded;
+  if (!a.reference.empty())
+    reference = beat::reference_positions(io::read_tet_mesh(a.reference), mesh, a.reference);
+  if (a.unload) {
+    if (!(a.unload_tolerance_mm > 0))
+      fail_input("--unload-tolerance must be positive (mm), got {}", a.unload_tolerance_mm);
+    std::optional<Points> start;
+    if (!a.unload_start.empty())
+      start = beat::reference_positions(io::read_tet_mesh(a.unload_start), mesh, a.unload_start);
+    mech::UnloadOptions uo;
+    uo.tolerance = a.unload_tolerance_mm * units::mm;
+    unloaded = beat::unload_reference(mesh, surfaces, bp, options.model, mesh_path,
+                                      start ? &*start : nullptr, uo);
+    reference = unloaded->reference;
+  }
+  options.reference = reference ? &*reference : nullptr;
   if (a.every < 1) fail_input("--every must be at least 1");
   std::vector<io::SeriesEntry> frames;
   TetMesh frame = mesh;
@@ -96,6 +116,10 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
     std::vector<std::pair<std::string, double>> rows = {{"tetrahedra", double(mesh.tets.size())}};
     const auto beat_rows = beat::summary_rows(s);
     rows.insert(rows.end(), beat_rows.begin(), beat_rows.end());
+    if (unloaded) {
+      const auto unload_rows = beat::unload_rows(*unloaded);
+      rows.insert(rows.end(), unload_rows.begin(), unload_rows.end());
+    }
     io::write_csv(out.add(a.summary), io::quantity_table(rows));
   }
   out.commit();
@@ -141,6 +165,24 @@ int main(int argc, char** argv) {
                "The paper's plain tetrahedra (K/2 (J-1)^2 per element, which locks) instead of the "
                "nodal-pressure solid")
       ->excludes(static_opt);
+  auto* reference_opt =
+      app.add_option("--reference", beat_args.reference,
+                     "Stress-free reference (.vtu from heart-unload): the beat's preload inflates "
+                     "it to the mesh's end-diastolic geometry; default the mesh itself")
+          ->excludes(static_opt);
+  auto* unload_opt = app.add_flag("--unload", beat_args.unload,
+                                  "Unload the mesh first (heart-unload at these parameters) and "
+                                  "start from that reference")
+                         ->excludes(static_opt)
+                         ->excludes(reference_opt);
+  app.add_option("--unload-start", beat_args.unload_start,
+                 "First reference the unloading tries (.vtu, e.g. heart-unload's at nearby "
+                 "parameters)")
+      ->needs(unload_opt);
+  app.add_option("--unload-tolerance", beat_args.unload_tolerance_mm,
+                 "Largest distance (mm) between the preloaded reference and the mesh")
+      ->needs(unload_opt)
+      ->capture_default_str();
   app.add_option("--mesh", mesh_path,
                  "mesh.vtu (beat: cell fibre, point activation_ms and repolarisation_ms)");
   app.add_option("--surfaces", surfaces_path, "surfaces.vtp (cell tag, point mesh_point_id)");

@@ -2,7 +2,9 @@ configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/heart/version.h)
 
 add_library(heart STATIC
   beat/beat.cpp
+  beat/beat_model.cpp
   beat/beat_parameters.cpp
+  beat/unloaded_reference.cpp
   calibrate/calibration.cpp
   calibrate/collect.cpp
   calibrate/design.cpp
@@ -40,6 +42,7 @@ add_library(heart STATIC
   mech/quadratic_solid.cpp
   mech/static_problem.cpp
   mech/mechanics.cpp
+  mech/unloading.cpp
   mesh/cavity.cpp
   mesh/quadratic_mesh.cpp
   mesh/heart_mesher.cpp

@@ -141,6 +141,75 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
   refuse(fmt::format("--mesh {0}/inverted.vtu --surfaces {0}/s.vtp", ds), "cell 7 is inverted");
 }
 
+TEST(HeartSimulate, UnloadedReferenceStartsTheBeatAtTheImage) {
+  // heart-unload on the coarse ellipsoid at the default end-diastolic pressure: the beat from
+  // its reference starts at the mesh's cavity volume (the mesh's own start inflates it), the
+  // same with heart-simulate --unload; refusals exit 2 (bad input) or 1 (no unloading).
+  const fs::path d = test::temp_dir();
+  const std::string ds = d.string();
+  ASSERT_NO_FATAL_FAILURE(activated_ellipsoid(d));
+  // The parameters of the beat test above on this mesh, filled to 2 kPa.
+  std::ofstream(d / "p.yaml") << R"(beat: {frames: 10}
+active: {stress_scale: 0.05}
+lv: {P_ar0: 6 kPa, P_ve: 1 kPa, R_p: 3000 MPa.m^-3.s, Z_c: 100 MPa.m^-3.s, P_at0: 2 kPa}
+valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_ar: 20 mL/s/kPa}
+)";
+  const std::string mesh = fmt::format("--mesh {0}/a.vtu --surfaces {0}/s.vtp", ds);
+  auto r = test::run_tool("heart-unload", fmt::format("-q {1} --params {0}/p.yaml -o {0}/u.vtu "
+                                                      "--summary {0}/us.csv",
+                                                      ds, mesh));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto rows = [&](const std::string& name) {
+    const io::Table t = io::read_csv(d / name);
+    std::map<std::string, double> q;
+    for (std::size_t i = 0; i < t.text("quantity").size(); ++i)
+      q[t.text("quantity")[i]] = t.numbers("value")[i];
+    return q;
+  };
+  auto u = rows("us.csv");
+  EXPECT_LE(u["unload_distance_mm"], 1e-3);
+  EXPECT_LT(u["unload_reference_V_LV_mL"], u["unload_image_V_LV_mL"]);
+  const double V_image = u["unload_image_V_LV_mL"];
+  for (const std::string& start :
+       {fmt::format("--reference {0}/u.vtu", ds),
+        fmt::format("--unload --unload-start {0}/u.vtu", ds), std::string()}) {
+    r = test::run_tool("heart-simulate", fmt::format("-q {1} --params {0}/p.yaml {2} -o "
+                                                     "{0}/c.csv --summary {0}/b.csv",
+                                                     ds, mesh, start));
+    ASSERT_EQ(r.exit_code, 0) << start << ": " << r.err;
+    auto b = rows("b.csv");
+    if (start.empty()) {
+      EXPECT_GT(b["EDV_LV_mL"], V_image * 1.02) << "the mesh itself is inflated";
+    } else {
+      EXPECT_NEAR(b["EDV_LV_mL"], V_image, 1e-3 * V_image) << start;
+      EXPECT_LE(b["preload_distance_to_image_mm"], 1e-3) << start;
+    }
+    if (start.find("--unload") != std::string::npos) {
+      EXPECT_EQ(b["unload_iterations"], 0);  // the start is this unloading's answer
+    }
+  }
+  auto refuse = [&](const char* tool, const std::string& args, int code,
+                    const std::string& expected) {
+    const auto res = test::run_tool(tool, args + fmt::format(" -o {0}/bad.vtu", ds));
+    EXPECT_EQ(res.exit_code, code) << args << "\n" << res.err;
+    EXPECT_NE(res.err.find(expected), std::string::npos) << res.err;
+    EXPECT_FALSE(fs::exists(d / "bad.vtu"));
+  };
+  // A reference of another mesh, pressures out of range, a bad tolerance, and a preload no
+  // shape of this material holds.
+  test::run_tool("heart-phantom", fmt::format("-q --land-ellipsoid --resolution 2 -o {0}/e2.vtu "
+                                              "--surfaces {0}/s2.vtp",
+                                              ds));
+  refuse("heart-simulate", fmt::format("{1} --reference {0}/e2.vtu", ds, mesh), 2,
+         "the mesh's points and cells");
+  std::ofstream(d / "high.yaml") << "lv: {P_at0: 12 kPa}\n";
+  refuse("heart-unload", fmt::format("{1} --params {0}/high.yaml", ds, mesh), 2, "lv.P_at0");
+  refuse("heart-unload", fmt::format("{1} --tolerance 0", ds, mesh), 2, "--tolerance");
+  std::ofstream(d / "soft.yaml") << "passive: {c1: 0.01 kPa, c2: 0}\nlv: {P_at0: 9 kPa}\n";
+  refuse("heart-unload", fmt::format("{1} --params {0}/soft.yaml --max-iterations 3", ds, mesh), 1,
+         "unloading");
+}
+
 TEST(HeartSimulate, AnElementInvertedDuringTheBeatStopsItWithTheTimeAndTheCell) {
   // A brutal contraction (the paper's stress scale, sigma0 = 100 MPa reached in a
   // millisecond, no viscosity) turns elements inside out in the first step: exit 1, a

@@ -192,7 +192,7 @@ TEST(CalibratePipeline, RecoversSyntheticObservationsInTwoIterations) {
   ASSERT_EQ(test::run_tool("heart-simulate", "-q --mesh " + p.string() + "/ep/activated.vtu " +
                                                  "--surfaces " + p.string() +
                                                  "/mesh/surfaces.vtp --params " + truth +
-                                                 ".yaml -o " + truth + "_curves.csv")
+                                                 ".yaml --unload -o " + truth + "_curves.csv")
                 .exit_code,
             0);
   ASSERT_EQ(
@@ -203,7 +203,8 @@ TEST(CalibratePipeline, RecoversSyntheticObservationsInTwoIterations) {
           .exit_code,
       0);
   const int rc = std::system(
-      (make + "MESH_CELLS=5000 VOLUME_INPUT=table UT_ITERATIONS=2 UT_TOL=1 calibrate > " +
+      (make +
+       "MESH_CELLS=5000 VOLUME_INPUT=table UNLOAD=yes UT_ITERATIONS=2 UT_TOL=1 calibrate > " +
        (p / "make.log").string() + " 2>&1")
           .c_str());
   ASSERT_EQ(rc, 0) << test::read_text(p / "make.log");
@@ -212,14 +213,19 @@ TEST(CalibratePipeline, RecoversSyntheticObservationsInTwoIterations) {
   for (std::size_t k = 0; k < e.rows(); ++k)
     if (name[k] == "LV_V_min_mL" || name[k] == "LV_q_max_mL_s" || name[k] == "LV_q_min_mL_s") {
       EXPECT_LT(std::abs(std::stod(e.text("error_pct")[k])), 1.0) << name[k];
+    } else if (name[k] == "LV_EDV_mL") {
+      // Every run starts from its own unloaded reference: the EDV is the image's.
+      EXPECT_LT(std::abs(std::stod(e.text("error_pct")[k])), 0.1) << name[k];
     }
   for (const char* f :
        {"calibration/params.yaml", "calibration/curves.csv", "calibration/ut1/update.csv",
-        "calibration/ut2/posterior_correlation.csv", "calibration/verify/log"})
+        "calibration/ut2/posterior_correlation.csv", "calibration/verify/log", "ep/unloaded.vtu"})
     EXPECT_TRUE(fs::exists(p / f)) << f;
   // Rerunning make finds everything up to date: no run is redone.
-  EXPECT_EQ(std::system(
-                (make + "MESH_CELLS=5000 VOLUME_INPUT=table UT_ITERATIONS=2 UT_TOL=1 -q calibrate")
-                    .c_str()),
-            0);
+  EXPECT_EQ(
+      std::system(
+          (make +
+           "MESH_CELLS=5000 VOLUME_INPUT=table UNLOAD=yes UT_ITERATIONS=2 UT_TOL=1 -q calibrate")
+              .c_str()),
+      0);
 }

@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 
+#include "heart/beat/beat_model.h"
 #include "heart/core/error.h"
 #include "heart/core/stopwatch.h"
 #include "heart/core/units.h"
@@ -245,7 +246,8 @@ std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s) {
   rows.insert(rows.end(), {{"beat_change", s.beat_change},
                            {"steps", double(s.steps)},
                            {"step_newton_iterations", double(s.step_iterations)},
-                           {"max_final_residual_N", s.max_final_residual}});
+                           {"max_final_residual_N", s.max_final_residual},
+                           {"preload_distance_to_image_mm", s.preload_distance / units::mm}});
   const EnergyBalance& e = s.energy;
   rows.insert(rows.end(), {{"energy_pressure_work_J", e.pressure_work},
                            {"energy_active_work_J", e.active_work},
@@ -268,79 +270,50 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   if (options.beats < 1) fail_input("--beats must be at least 1");
   const std::size_t nc = mesh.tets.size();
   const Eigen::Index nn = mesh.points.cols();
-  const std::string surf_source = source + " surfaces";
-  // Inputs.
-  const std::vector<Eigen::Matrix3d> frames = mech::fibre_frames(mesh, source);
   const std::vector<double> td = cell_means(mesh, "activation_ms", source);
   const std::vector<double> tr = cell_means(mesh, "repolarisation_ms", source);
   for (std::size_t c = 0; c < nc; ++c)
     if (!(tr[c] >= td[c]))
       fail_input("{}: cell {} repolarises ({} ms) before it activates ({} ms)", source, c,
                  tr[c] / units::ms, td[c] / units::ms);
-  std::vector<Cavity> cavities;
-  for (int tag : {1, 2}) {
-    const auto tris = tagged_mesh_triangles(surfaces, tag, nn, surf_source);
-    if (tris.empty()) {
-      if (tag == 1) fail_input("{}: no LV endocardium (tag 1)", surf_source);
-      continue;
-    }
-    cavities.push_back(
-        repair_surface(mesh.points, tris, 0, fmt::format("{} (tag {})", surf_source, tag)).cavity);
-  }
-  const int nv = static_cast<int>(cavities.size());
+  BeatResult result;
+  BeatModel model(mesh, surfaces, params, options.model, source, options.reference);
+  const std::vector<Cavity>& cavities = model.cavities;
+  const int nv = model.ventricles();
   const circulation::VentricleCirculation* circ[2] = {&params.lv, &params.rv};
-  // The solid.
   const auto& pp = params.passive;
-  mech::Solid solid(
-      mesh, std::make_shared<mech::MooneyRivlin>(pp.c1, pp.c2), frames,
-      {options.plain_p1 ? mech::VolumeTreatment::element : mech::VolumeTreatment::nodal, pp.K,
-       options.plain_p1 ? 0.0 : pp.element_fraction});
+  mech::Solid& solid = *model.solid;
+  mech::Mechanics& mech = *model.mechanics;
+  mech::StaticSolver& solver = *model.solver;
+  const mech::Constraints& cons = model.constraints;
   BcsField bcs(params.active, nc);
-  // Boundary conditions.
-  mech::Constraints cons;
-  cons.fixed.assign(3 * nn, 0);
-  const auto base = tagged_mesh_triangles(surfaces, 4, nn, surf_source);
-  if (params.boundary.k_base > 0 || params.boundary.c_base > 0) {
-    if (base.empty()) fail_input("{}: no base (tag 4) for the base springs", surf_source);
-    const NodeAreas a = node_areas(mesh, base);
-    cons.springs.nodes = a.nodes;
-    for (double A : a.area) {
-      cons.springs.stiffness.push_back(params.boundary.k_base * A);
-      if (params.boundary.c_base > 0) cons.springs.damping.push_back(params.boundary.c_base * A);
-    }
-  }
-  if (params.boundary.pericardium_stiffness > 0) {
-    const auto epi = tagged_mesh_triangles(surfaces, 3, nn, surf_source);
-    if (epi.empty()) fail_input("{}: no epicardium (tag 3) for the pericardium", surf_source);
-    const NodeAreas a = node_areas(mesh, epi);
-    cons.contact.nodes = a.nodes;
-    cons.contact.normals = a.normal;
-    cons.contact.gap.assign(a.nodes.size(), params.boundary.pericardium_offset);
-    for (double A : a.area)
-      cons.contact.stiffness.push_back(params.boundary.pericardium_stiffness * A);
-  }
-  std::vector<mech::CavityLoad> loads;
-  for (const auto& c : cavities) loads.push_back({c, {}});
-  mech::Mechanics mech(solid, cons, loads, {});
-  mech::StaticSolver solver(mech, options.newton);
 
   // Preload: the cavities inflated to the atrial pressures at t = 0, muscle relaxed.
-  Points x = mesh.points;
+  Points x = model.preload(options.preload_guess);
   double P[2], V[2];
   circulation::VentricleState state[2];
   for (int v = 0; v < nv; ++v) {
-    P[v] = circulation::atrial_pressure(circ[v]->atrium, 0.0);
-    mech.cavity_loads()[v].pressure = {0, P[v]};
+    P[v] = model.preload_pressure[v];
     state[v].artery = {params.P_ar0[v], 0, 0};
     state[v].phase = Phase::iso_contraction;
   }
-  solver.solve(x, options.preload_steps, nullptr);
   bcs.relax(solid.fibre_strains(x));
+  result.summary.preload_distance = (x - mesh.points).colwise().norm().maxCoeff();
+  if (options.reference && result.summary.preload_distance > 0.05 * units::mm)
+    spdlog::warn(
+        "the preloaded reference lies up to {:.3f} mm from the image's mesh: it was unloaded "
+        "with other passive parameters or end-diastolic pressures (heart-unload)",
+        result.summary.preload_distance / units::mm);
   for (int v = 0; v < nv; ++v) {
     V[v] = cavity_volume(cavities[v], x);
-    spdlog::info("{} preloaded to {:.3f} kPa: volume {:.2f} mL (mesh {:.2f} mL); P_ar {:.2f} kPa",
-                 v == 0 ? "LV" : "RV", P[v] / units::kPa, V[v] / units::mL,
-                 cavity_volume(cavities[v], mesh.points) / units::mL, params.P_ar0[v] / units::kPa);
+    spdlog::info(
+        "{} preloaded to {:.3f} kPa: volume {:.2f} mL (image mesh {:.2f} mL{}); P_ar {:.2f} kPa",
+        v == 0 ? "LV" : "RV", P[v] / units::kPa, V[v] / units::mL,
+        cavity_volume(cavities[v], mesh.points) / units::mL,
+        options.reference ? fmt::format(", unloaded reference {:.2f} mL",
+                                        cavity_volume(cavities[v], model.reference()) / units::mL)
+                          : std::string(),
+        params.P_ar0[v] / units::kPa);
   }
   solid.set_fibre_stress(&bcs);
   // Fixed tolerances for the whole run (results must vary smoothly with the parameters): the
@@ -359,7 +332,6 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
     force_tol = std::max(1e-9 * F, roundoff);
   }
 
-  BeatResult result;
   result.curves.set_columns({"t_s", "V_LV_mL", "V_RV_mL", "P_LV_kPa", "P_RV_kPa", "Par_LV_kPa",
                              "Par_RV_kPa", "Pat_LV_kPa", "Pat_RV_kPa", "q_LV_mL_s", "q_RV_mL_s",
                              "phase_LV", "phase_RV"});
@@ -383,7 +355,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   const double dt = params.dt, period = params.period;
   const int steps_per_beat = static_cast<int>(std::lround(period / dt));
   const int steps = steps_per_beat * options.beats;
-  const std::vector<double> mass = mech::lumped_mass(mesh, pp.density);
+  const std::vector<double> mass = mech::lumped_mass(model.reference_mesh, pp.density);
   Points v_n = Points::Zero(3, nn);
   BeatSummary& sum = result.summary;
   sum.ventricles = nv;
@@ -427,7 +399,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
                           dt,
                           force_tol,
                           vol_tol,
-                          options.newton.max_iterations};
+                          options.model.newton.max_iterations};
     mech::NewtonReport report;
     try {
       report = coupled.solve(x_next, P_next);

@@ -21,12 +21,16 @@
 //
 // Start: the mesh is the end-diastolic geometry; the cavities are first inflated statically to
 // the atrial pressures (the end-diastolic preload) with the muscle relaxed, then the beat
-// starts at rest (null velocity) in isovolumetric contraction.
+// starts at rest (null velocity) in isovolumetric contraction. The inflation starts from the
+// mesh itself (taken as stress-free, the paper's choice: the end-diastolic volume comes out
+// above the image's) or from an unloaded reference (BeatOptions::reference), which the preload
+// brings back to the image's geometry.
 #include <functional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "heart/beat/beat_model.h"
 #include "heart/beat/beat_parameters.h"
 #include "heart/io/csv.h"
 #include "heart/mech/mechanics.h"
@@ -36,11 +40,15 @@ namespace heart::beat {
 
 struct BeatOptions {
   int beats = 1;
-  bool plain_p1 = false;  // the paper's plain tetrahedra with K/2 (J - 1)^2, no locking treatment
-  // Inexact directions from the reused factors (CG to 1e-6): the tangent changes much from
-  // step to step with the active stiffness, and solving exactly gains nothing.
-  mech::NewtonOptions newton{.cg_tolerance = 1e-6};
-  int preload_steps = 8;
+  // The plain tetrahedra option, the Newton options (CG to 1e-6 on reused factors: the tangent
+  // changes much from step to step with the active stiffness, and solving exactly gains
+  // nothing) and the preload's load steps.
+  ModelOptions model;
+  // The stress-free reference positions (heart/beat/unloaded_reference.h), or null: the mesh
+  // itself is taken as unloaded.
+  const Points* reference = nullptr;
+  // A state near the preloaded one to start its Newton iteration from (null: the load ramp).
+  const Points* preload_guess = nullptr;
   // Called after every converged step with the positions (for a series output).
   std::function<void(int step, double t, const Points& x)> on_step;
 };
@@ -75,6 +83,9 @@ struct BeatSummary {
   int steps = 0, step_iterations = 0;  // time steps, and their Newton iterations
   mech::SolverTotals solver;           // all the Newton work, the static preload's included
   double max_final_residual = 0;       // N
+  // The largest distance of the preloaded state from the mesh (m): the preload's displacement
+  // of the image, or with an unloaded reference what the unloading left.
+  double preload_distance = 0;
   double seconds = 0;
   std::vector<std::string> events;  // valve events, "t_s ventricle phase"
   EnergyBalance energy;             // over the last beat

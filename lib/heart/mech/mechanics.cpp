@@ -279,15 +279,26 @@ void make_basis(const Solve& solve, const std::vector<LowRankTerm>& terms, LowRa
 
 }  // namespace
 
+namespace {
+// NewtonReport and SolverTotals share these counters' names.
+template <class Counts>
+void add_counts(SolverTotals& s, const Counts& r) {
+  s.iterations += r.iterations;
+  s.factorisations += r.factorisations;
+  s.lu_factorisations += r.lu_factorisations;
+  s.shifted_factorisations += r.shifted_factorisations;
+  s.cg_iterations += r.cg_iterations;
+  s.assembly_seconds += r.assembly_seconds;
+  s.solve_seconds += r.solve_seconds;
+  s.factor_seconds += r.factor_seconds;
+}
+}  // namespace
+
 void SolverTotals::add(const NewtonReport& r) {
-  iterations += r.iterations;
-  factorisations += r.factorisations;
-  lu_factorisations += r.lu_factorisations;
-  shifted_factorisations += r.shifted_factorisations;
-  cg_iterations += r.cg_iterations;
-  assembly_seconds += r.assembly_seconds;
-  solve_seconds += r.solve_seconds;
-  factor_seconds += r.factor_seconds;
+  add_counts(*this, r);
+}
+void SolverTotals::add(const SolverTotals& t) {
+  add_counts(*this, t);
 }
 
 std::vector<std::pair<std::string, double>> SolverTotals::rows() const {

@@ -140,6 +140,7 @@ struct SolverTotals {
   int cg_iterations = 0;
   double assembly_seconds = 0, solve_seconds = 0, factor_seconds = 0;
   void add(const NewtonReport& r);
+  void add(const SolverTotals& t);
   std::vector<std::pair<std::string, double>> rows() const;
 };
 

@@ -391,4 +391,20 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   return result;
 }
 
+Points unload_static_problem(const StaticProblem& problem, const TetMesh& mesh,
+                             const SurfaceMesh& surfaces, const std::string& mesh_source,
+                             const UnloadOptions& options, UnloadReport& report) {
+  if (problem.quadratic)
+    fail_input("{}: unloading takes linear cells (element: linear)", problem.source);
+  StaticProblem quiet = problem;
+  quiet.probes.clear();  // the probes' nearest nodes move with the reference
+  auto load = [&](const Points& X, const Points*) {
+    TetMesh at = mesh;
+    at.points = X;
+    pull_back_fibres(at, mesh.points);
+    return run_static_problem(quiet, at, surfaces, mesh_source).x;
+  };
+  return unload(mesh.points, mesh.points, mesh.tets, load, options, report);
+}
+
 }  // namespace heart::mech

@@ -39,6 +39,7 @@
 #include "heart/io/csv.h"
 #include "heart/mech/mechanics.h"
 #include "heart/mech/solid.h"
+#include "heart/mech/unloading.h"
 #include "heart/mesh/mesh.h"
 
 namespace heart::mech {
@@ -87,5 +88,12 @@ struct StaticResult {
 StaticResult run_static_problem(const StaticProblem& problem, const TetMesh& mesh,
                                 const SurfaceMesh& surfaces, const std::string& mesh_source,
                                 const Points* initial = nullptr);
+
+// The reference positions from which the problem's loads (all its stages) give the mesh's
+// positions (heart/mech/unloading.h); cell fibres are pulled back to the reference. Each
+// iteration runs the whole load path from the reference.
+Points unload_static_problem(const StaticProblem& problem, const TetMesh& mesh,
+                             const SurfaceMesh& surfaces, const std::string& mesh_source,
+                             const UnloadOptions& options, UnloadReport& report);
 
 }  // namespace heart::mech
