@@ -3,7 +3,8 @@
 #   ($(P)/ep/activated.vtu, $(ED_SURFACES)) and X0 ($(P)/params.yaml, optional)
 #   -> $(CAL)/utK/           iteration K: design.yaml, base.yaml (its X), runs/NNN/ (params.yaml,
 #                            curves.csv, log, status), observations.csv, update.csv, ...
-#      $(CAL)/verify/        the run with the calibrated parameters (on the patient's mesh)
+#      $(CAL)/verify/        the run with the calibrated parameters (on the patient's mesh), with
+#                            its mesh at end-systole (end_systole.vtu)
 #      $(CAL)/params.yaml    the complete calibrated parameter set (heart-simulate --params)
 #      $(CAL)/errors.csv     observation,observed,simulated,error_pct of the verification run
 #      $(CAL)/curves.csv     that run at the observed frame times, after the time shift
@@ -115,7 +116,7 @@ $(CAL)/verify/params.yaml: $(CAL)/calibrated.yaml | $(CAL)/verify
 	cp $< $@.tmp && mv $@.tmp $@
 
 $(CAL)/verify/status: $(CAL)/verify/params.yaml $(MODEL) $(ED_SURFACES) $(call unloaded_of,$(MODEL))
-	$(call run_folder,$(CAL)/verify,$(MODEL),$(ED_SURFACES))
+	$(call run_folder,$(CAL)/verify,$(MODEL),$(ED_SURFACES),--end-systole $(CAL)/verify/end_systole.vtu)
 
 $(CAL)/errors.csv $(CAL)/curves.csv &: $(CAL)/verify/status $(OBSERVED)
 	$(BIN)/heart-ut errors $(CAL)/verify --observed $(OBSERVED) --observe $(OBSERVE) \

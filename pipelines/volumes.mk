@@ -38,9 +38,12 @@ $(P)/volumes:
 	mkdir -p $@
 
 ifeq ($(VOLUME_INPUT),table)
+# (A synthetic patient's truth.yaml makes it instead: pipelines/demo.mk.)
+ifeq ($(wildcard $(P)/truth.yaml),)
 $(VOLUMES):
 	@echo "$@: missing: VOLUME_INPUT=table expects the observed volume curve there" \
 	  "(frame,t_s,V_LV_mL,V_RV_mL at the image frames, one beat)" >&2; exit 2
+endif
 else
 $(VOLUMES): $(VOLUME_DEPS) | $(P)/volumes
 	$(BIN)/heart-volumes $(VOLUME_ARGS) -o $@

@@ -14,6 +14,7 @@ packages=(
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
   libgtest-dev zlib1g-dev
   libnlopt-dev libnlopt-cxx-dev gnuplot-nox
+  slurm-wlm munge
 )
 
 missing=()

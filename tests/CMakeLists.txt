@@ -32,9 +32,9 @@ heart_test(test_fibres fibres/test_fibres.cpp)
 add_dependencies(test_fibres heart-phantom heart-mesh)
 heart_test(test_tools tools/test_heart_volumes.cpp tools/test_heart_observe.cpp
            tools/test_heart_mesh.cpp tools/test_heart_activate.cpp tools/test_heart_simulate.cpp
-           tools/test_heart_ut.cpp)
+           tools/test_heart_ut.cpp tools/test_pipeline.cpp)
 add_dependencies(test_tools heart-volumes heart-observe heart-phantom heart-mesh heart-activate
-                 heart-simulate heart-unload heart-fibres heart-ut heart-sweep)
+                 heart-simulate heart-unload heart-fibres heart-ut heart-sweep heart-report)
 heart_test(test_mech mech/test_material.cpp mech/test_solid.cpp mech/test_static_problem.cpp
            mech/test_block_matrix.cpp
            mech/test_dynamics.cpp mech/test_bcs.cpp mech/test_unloading.cpp)

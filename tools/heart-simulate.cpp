@@ -31,7 +31,7 @@ void keep_freed_memory() {
 }
 
 struct BeatArguments {
-  std::string params, series, summary, reference, unload_start;
+  std::string params, series, summary, reference, unload_start, end_systole;
   int every = 1, beats = 1;
   bool plain_p1 = false, unload = false;
   double unload_tolerance_mm = 1e-3;
@@ -112,6 +112,11 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
   io::write_csv(out.add(output), r.curves);
   if (!a.series.empty())
     io::write_pvd(out.add(a.series), frames, std::filesystem::path(a.series).parent_path());
+  if (!a.end_systole.empty()) {
+    TetMesh es = mesh;
+    es.point_data["displacement_mm"] = displacement_mm(mesh.points, r.x_end_systole);
+    io::write_tet_mesh(out.add(a.end_systole), es);
+  }
   if (!a.summary.empty()) {
     std::vector<std::pair<std::string, double>> rows = {{"tetrahedra", double(mesh.tets.size())}};
     const auto beat_rows = beat::summary_rows(s);
@@ -157,6 +162,10 @@ int main(int argc, char** argv) {
   app.add_option("--params", beat_args.params, "Beat parameters (YAML; defaults for the rest)")
       ->excludes(static_opt);
   app.add_option("--series", beat_args.series, "Deformed meshes over the beat (.pvd)")
+      ->excludes(static_opt);
+  app.add_option("--end-systole", beat_args.end_systole,
+                 "The mesh at the LV's end-systole of the last beat (.vtu with point "
+                 "displacement_mm from the mesh)")
       ->excludes(static_opt);
   app.add_option("--every", beat_args.every, "Write every K-th step to the series")
       ->excludes(static_opt);

@@ -61,7 +61,9 @@ add_library(heart STATIC
   phantom/benchmarks.cpp
   phantom/biventricular.cpp
   phantom/ellipsoid.cpp
+  report/document.cpp
   report/gnuplot.cpp
+  report/patient_report.cpp
   report/sweep_figures.cpp
 )
 # CGAL in its own small library: its headers are slow to compile and want -frounding-math.

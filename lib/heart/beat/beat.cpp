@@ -378,6 +378,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
     beats.push_back(b);
   };
   start_beat();
+  double es_volume = std::numeric_limits<double>::infinity();
   for (int step = 1; step <= steps; ++step) {
     const double t0 = (step - 1) * dt, t1 = step * dt;
     const double t_in_beat = t1 - std::floor((t1 + 1e-9 * dt) / period) * period;
@@ -471,6 +472,10 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
     }
     v_n = (x_next - x) / dt;
     x = std::move(x_next);
+    if (step > steps - steps_per_beat && V[0] <= es_volume) {
+      es_volume = V[0];
+      result.x_end_systole = x;
+    }
     add_row(t1, out);
     if (options.on_step) options.on_step(step, t1, x);
     spdlog::debug(

@@ -98,6 +98,8 @@ struct BeatResult {
   io::Table curves;  // the curves.csv columns
   BeatSummary summary;
   Points x;  // the final positions
+  // The positions at the LV's smallest volume of the last beat (end-systole), among the steps.
+  Points x_end_systole;
 };
 
 // InputError for missing arrays or tags, RuntimeError (with time, step and residual history)
