@@ -56,7 +56,6 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
     image = resample_labels(image, h, shift);
   }
   out.preprocess = preprocess_labels(image, o.labels, source, o.rv_wall);
-  out.meshed_labels = image;
   spdlog::debug(
       "clean-up: {} fragment voxels, {} hole voxels, {} leaks sealed ({} voxels), {} "
       "voxels thickened",
@@ -158,6 +157,7 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
   out.layers_lv_wall = cells_through(mesh, tag[1], tag[3], {&tag[2], &tag[4]}, counted);
   out.layers_septum = cells_through(mesh, tag[1], tag[2], {&tag[3], &tag[4]}, counted);
   out.layers_rv_wall = cells_through(mesh, tag[2], tag[3], {&tag[1], &tag[4]}, counted);
+  out.meshed_labels = std::move(image);  // no copy of the whole image while meshing
   return out;
 }
 
@@ -202,6 +202,7 @@ io::Table quality_table(const HeartMesh& m) {
       {"thickened_wall_voxels", double(m.preprocess.thickened_voxels)},
       {"synthetic_RV_wall_voxels", double(m.preprocess.rv_wall_voxels)},
       {"slice_shift_max_mm", m.slice_shift_max / mm},
+      {"island_tets_removed", double(m.labelled.island_tets_removed)},
   };
   return io::quantity_table(rows);
 }
@@ -252,6 +253,9 @@ void log_quality(const HeartMesh& m) {
         "label clean-up: {} fragment voxels removed, {} hole voxels filled, {} leaks "
         "sealed ({} voxels)",
         p.removed_fragment_voxels, p.filled_hole_voxels, p.sealed_leaks, p.sealed_voxels);
+  if (m.labelled.island_tets_removed)
+    spdlog::warn("{} tetrahedra in pieces apart from the heart removed",
+                 m.labelled.island_tets_removed);
   if (p.rv_wall_voxels)
     spdlog::info(
         "RV free wall synthesised from the background around the RV pool: {} voxels "

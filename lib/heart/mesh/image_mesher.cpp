@@ -275,6 +275,9 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
     return static_cast<int>(img.data[img.offset(idx[0], idx[1], idx[2])]);
   };
   out.pinch_tets_removed = remove_pinches(out.mesh);
+  // Pieces the mesher leaves apart from the heart (a thin wall's stair-cased edge on a rotated
+  // grid, say) would have no onset to activate them and nothing to hold them.
+  out.island_tets_removed = remove_islands(out.mesh);
   for (const auto& face : boundary_faces(out.mesh)) {
     const Triangle& f = face.tri;
     const Eigen::Vector3d a = out.mesh.points.col(f[0]), b = out.mesh.points.col(f[1]),

@@ -30,6 +30,7 @@ struct LabelledMesh {
   std::vector<Triangle> boundary;      // faces of the myocardium, normals outward
   std::vector<int> label_across;       // label on the other side of each face (0 outside)
   std::size_t pinch_tets_removed = 0;  // where two parts touched along an edge only
+  std::size_t island_tets_removed = 0;  // in pieces face-disconnected from the largest
 };
 
 // The image's direction matrix must be orthonormal (a rotation or reflection); CGAL meshes in

@@ -28,6 +28,26 @@ vtkNew<vtkImageData> to_vtk(const std::vector<unsigned char>& mask, const std::a
   return img;
 }
 
+// Whether a neighbour (x, y, z) of voxel (i, j, k) satisfies is(x, y, z): among its 6 face
+// neighbours, or its 26 with `corners`. Outside the grid a neighbour counts as `outside`.
+template <class Is>
+bool any_neighbour(const std::array<int, 3>& n, int i, int j, int k, bool corners, bool outside,
+                   Is is) {
+  for (int c = -1; c <= 1; ++c)
+    for (int b = -1; b <= 1; ++b)
+      for (int a = -1; a <= 1; ++a) {
+        const int m = std::abs(a) + std::abs(b) + std::abs(c);
+        if (m == 0 || (!corners && m != 1)) continue;
+        const int x = i + a, y = j + b, z = k + c;
+        if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) {
+          if (outside) return true;
+          continue;
+        }
+        if (is(x, y, z)) return true;
+      }
+  return false;
+}
+
 struct Components {
   std::vector<int> rank;  // per voxel: 0 outside the mask, 1 the largest component, ...
   std::vector<vtkIdType> sizes;
@@ -185,17 +205,11 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels, const 
         img.data[v] = static_cast<float>(labels.myocardium), ++rep.filled_hole_voxels;
   }
   // 3. Leaks: pool voxels touching the background (or the border), by patch.
+  // A face neighbour of the value `what` (the grid's outside counts as background).
   auto touches = [&](int i, int j, int k, float what) {
-    const int d[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
-    for (const auto& o : d) {
-      const int a = i + o[0], b = j + o[1], c = k + o[2];
-      if (a < 0 || b < 0 || c < 0 || a >= n[0] || b >= n[1] || c >= n[2]) {
-        if (what == 0) return true;
-        continue;
-      }
-      if (img.data[img.offset(a, b, c)] == what) return true;
-    }
-    return false;
+    return any_neighbour(n, i, j, k, false, what == 0, [&](int x, int y, int z) {
+      return img.data[img.offset(x, y, z)] == what;
+    });
   };
   const HeartAxis axis = heart_axis(img, rep.has_lv ? labels.lv : labels.rv);
   for (const auto& [present, label, name] :
@@ -240,14 +254,11 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels, const 
           for (int i = 0; i < n[0]; ++i) {
             const int r = c.rank[img.offset(i, j, k)];
             if (r == 0 || keep[r - 1]) continue;
-            for (int dz = -1; dz <= 1 && !keep[r - 1]; ++dz)
-              for (int dy = -1; dy <= 1 && !keep[r - 1]; ++dy)
-                for (int dx = -1; dx <= 1 && !keep[r - 1]; ++dx) {
-                  const int x = i + dx, y = j + dy, z = k + dz;
-                  if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) continue;
+            if (any_neighbour(n, i, j, k, true, false, [&](int x, int y, int z) {
                   const int q = c.rank[img.offset(x, y, z)];
-                  if (q > 0 && keep[q - 1]) keep[r - 1] = 1, grew = true;
-                }
+                  return q > 0 && keep[q - 1];
+                }))
+              keep[r - 1] = 1, grew = true;
           }
     }
     for (std::size_t v = 0; v < nv; ++v)
@@ -260,14 +271,9 @@ PreprocessReport preprocess_labels(Image& img, const HeartLabels& labels, const 
   //    neighbours but not face-adjacent to the pool (not over an opening), becomes
   //    myocardium. The wall grows outward to two voxels; cavities keep their voxels.
   auto near = [&](int i, int j, int k, float what) {
-    for (int c = -1; c <= 1; ++c)
-      for (int b = -1; b <= 1; ++b)
-        for (int a = -1; a <= 1; ++a) {
-          const int x = i + a, y = j + b, z = k + c;
-          if (x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2]) continue;
-          if ((a || b || c) && img.data[img.offset(x, y, z)] == what) return true;
-        }
-    return false;
+    return any_neighbour(n, i, j, k, true, false, [&](int x, int y, int z) {
+      return img.data[img.offset(x, y, z)] == what;
+    });
   };
   {
     std::vector<unsigned char> pool(nv);

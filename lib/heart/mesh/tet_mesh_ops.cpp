@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 
 #include <algorithm>
+#include <array>
 #include <map>
 #include <unordered_map>
 
@@ -70,6 +71,53 @@ std::vector<BoundaryFace> boundary_faces(const TetMesh& mesh) {
   return out;
 }
 
+namespace {
+
+// Removes the cells marked in drop, with their cell data; returns how many.
+std::size_t drop_cells(TetMesh& mesh, const std::vector<char>& drop) {
+  std::vector<Tetrahedron> tets;
+  std::vector<std::size_t> kept;
+  for (std::size_t c = 0; c < mesh.tets.size(); ++c)
+    if (!drop[c]) tets.push_back(mesh.tets[c]), kept.push_back(c);
+  for (auto& [name, arr] : mesh.cell_data) {
+    std::vector<double> v;
+    for (std::size_t c : kept)
+      v.insert(v.end(), arr.values.begin() + c * arr.components,
+               arr.values.begin() + (c + 1) * arr.components);
+    arr.values.swap(v);
+  }
+  const std::size_t removed = mesh.tets.size() - tets.size();
+  mesh.tets.swap(tets);
+  return removed;
+}
+
+// Drops the points no cell uses, with their point data.
+void drop_unused_points(TetMesh& mesh) {
+  std::vector<int> new_id(mesh.points.cols(), -1);
+  int n = 0;
+  for (const auto& t : mesh.tets)
+    for (int v : t)
+      if (new_id[v] < 0) new_id[v] = n++;
+  if (n != mesh.points.cols()) {
+    Points p(3, n);
+    for (Eigen::Index v = 0; v < mesh.points.cols(); ++v)
+      if (new_id[v] >= 0) p.col(new_id[v]) = mesh.points.col(v);
+    for (auto& t : mesh.tets)
+      for (int& v : t) v = new_id[v];
+    for (auto& [name, arr] : mesh.point_data) {
+      std::vector<double> vals(static_cast<std::size_t>(n) * arr.components);
+      for (Eigen::Index v = 0; v < mesh.points.cols(); ++v)
+        if (new_id[v] >= 0)
+          std::copy_n(arr.values.begin() + v * arr.components, arr.components,
+                      vals.begin() + new_id[v] * arr.components);
+      arr.values.swap(vals);
+    }
+    mesh.points.swap(p);
+  }
+}
+
+}  // namespace
+
 std::size_t remove_pinches(TetMesh& mesh) {
   std::size_t removed = 0;
   for (int pass = 0; pass < 20; ++pass) {
@@ -120,44 +168,41 @@ std::size_t remove_pinches(TetMesh& mesh) {
       for (std::size_t i = 0; i < around.size(); ++i)
         if (fan[i] != keep) drop[around[i]] = 1;
     }
-    std::vector<Tetrahedron> tets;
-    std::vector<std::size_t> kept;
-    for (std::size_t c = 0; c < mesh.tets.size(); ++c)
-      if (!drop[c])
-        tets.push_back(mesh.tets[c]), kept.push_back(c);
-      else
-        ++removed;
-    for (auto& [name, arr] : mesh.cell_data) {
-      std::vector<double> v;
-      for (std::size_t c : kept)
-        v.insert(v.end(), arr.values.begin() + c * arr.components,
-                 arr.values.begin() + (c + 1) * arr.components);
-      arr.values.swap(v);
-    }
-    mesh.tets.swap(tets);
+    removed += drop_cells(mesh, drop);
   }
-  // Drop unused points.
-  std::vector<int> new_id(mesh.points.cols(), -1);
-  int n = 0;
-  for (const auto& t : mesh.tets)
-    for (int v : t)
-      if (new_id[v] < 0) new_id[v] = n++;
-  if (n != mesh.points.cols()) {
-    Points p(3, n);
-    for (Eigen::Index v = 0; v < mesh.points.cols(); ++v)
-      if (new_id[v] >= 0) p.col(new_id[v]) = mesh.points.col(v);
-    for (auto& t : mesh.tets)
-      for (int& v : t) v = new_id[v];
-    for (auto& [name, arr] : mesh.point_data) {
-      std::vector<double> vals(static_cast<std::size_t>(n) * arr.components);
-      for (Eigen::Index v = 0; v < mesh.points.cols(); ++v)
-        if (new_id[v] >= 0)
-          std::copy_n(arr.values.begin() + v * arr.components, arr.components,
-                      vals.begin() + new_id[v] * arr.components);
-      arr.values.swap(vals);
+  drop_unused_points(mesh);
+  return removed;
+}
+
+std::size_t remove_islands(TetMesh& mesh) {
+  // Face-connected components of the cells, by union-find over shared faces.
+  const std::size_t nc = mesh.tets.size();
+  std::vector<std::size_t> parent(nc);
+  for (std::size_t c = 0; c < nc; ++c) parent[c] = c;
+  auto root = [&](std::size_t c) {
+    while (parent[c] != c) c = parent[c] = parent[parent[c]];
+    return c;
+  };
+  std::map<std::array<int, 3>, std::size_t> first;
+  for (std::size_t c = 0; c < nc; ++c)
+    for (int skip = 0; skip < 4; ++skip) {
+      std::array<int, 3> f;
+      for (int k = 0, m = 0; k < 4; ++k)
+        if (k != skip) f[m++] = mesh.tets[c][k];
+      std::sort(f.begin(), f.end());
+      const auto [it, inserted] = first.emplace(f, c);
+      if (!inserted) parent[root(c)] = root(it->second);
     }
-    mesh.points.swap(p);
-  }
+  std::map<std::size_t, std::size_t> size;
+  for (std::size_t c = 0; c < nc; ++c) ++size[root(c)];
+  if (size.size() <= 1) return 0;
+  std::size_t largest = 0, best = 0;
+  for (const auto& [r, n] : size)
+    if (n > best) best = n, largest = r;
+  std::vector<char> drop(nc);
+  for (std::size_t c = 0; c < nc; ++c) drop[c] = root(c) != largest;
+  const std::size_t removed = drop_cells(mesh, drop);
+  drop_unused_points(mesh);
   return removed;
 }
 

@@ -47,6 +47,11 @@ NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles
 // tetrahedra removed. Cell arrays follow the kept cells.
 std::size_t remove_pinches(TetMesh& mesh);
 
+// Keeps the largest face-connected set of tetrahedra and drops the rest (islands a mesher
+// leaves where thin walls or stair-cased labels break off), then the unused points. Returns
+// the number of tetrahedra removed. Cell and point arrays follow.
+std::size_t remove_islands(TetMesh& mesh);
+
 // A surface of the given mesh triangles, with its own compact point numbering and the point
 // array mesh_point_id (index into the mesh), as surfaces.vtp files carry.
 SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangle>& triangles);
