@@ -58,7 +58,7 @@ SIGMA_MESH := $(COARSE)/activated.vtu
 SIGMA_SURFACES := $(COARSE)/surfaces.vtp
 $(COARSE):
 	mkdir -p $@
-$(COARSE)/mesh.vtu $(COARSE)/surfaces.vtp $(COARSE)/rings.vtp $(COARSE)/quality.csv &: $(LABELS) | $(COARSE)
+$(COARSE)/mesh.vtu $(COARSE)/surfaces.vtp $(COARSE)/rings.vtp $(COARSE)/quality.csv &: $(LABEL_IMAGE) | $(COARSE)
 	$(call heart_mesh,$<,$(COARSE),$(COARSE_CELLS))
 $(COARSE)/fibred.vtu: $(COARSE)/mesh.vtu $(COARSE)/surfaces.vtp
 	$(call heart_fibres,$<,$(COARSE)/surfaces.vtp,$@)

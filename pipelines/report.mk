@@ -10,9 +10,9 @@ REPORT := $(P)/report
 report: $(REPORT)/report.html
 
 $(REPORT)/report.md $(REPORT)/report.html &: $(CAL)/errors.csv $(CAL)/params.yaml $(OBSERVED) \
-    $(P)/mesh/quality.csv $(P)/ep/activation.csv $(wildcard $(LABELS) $(P)/ep/unload.csv \
+    $(P)/mesh/quality.csv $(P)/ep/activation.csv $(wildcard $(LABEL_IMAGE) $(P)/ep/unload.csv \
     $(P)/sensitivity/*/analysis/done)
 	$(BIN)/heart-report $(P) --observed $(OBSERVED) --observe $(OBSERVE) \
-	  $(if $(wildcard $(LABELS)),--labels $(LABELS)) -o $(REPORT)
+	  $(if $(wildcard $(LABEL_IMAGE)),--labels $(LABEL_IMAGE)) -o $(REPORT)
 	@echo "report: $(REPORT)/report.html"
 	@awk -F, 'NR == 1 || $$1 ~ /^(LV|RV)_/ {printf "  %-16s %12s %12s %10s\n", $$1, $$2, $$3, $$4}' $(CAL)/errors.csv

@@ -46,7 +46,9 @@ TEST(Unloading, InvertsAKnownMapWithAndWithoutAcceleration) {
         o, rep);
     EXPECT_LT((X - t.X).cwiseAbs().maxCoeff(), 1e-11) << "memory " << memory;
     EXPECT_EQ(calls, rep.iterations + 1);
-    if (memory > 0) EXPECT_LE(rep.iterations, 8);
+    if (memory > 0) {
+      EXPECT_LE(rep.iterations, 8);
+    }
   }
 }
 

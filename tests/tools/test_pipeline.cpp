@@ -139,6 +139,19 @@ TEST(PatientPipeline, SyntheticPatientKilledResumedCalibratedAndReported) {
             std::string::npos);
   // Everything is up to date now.
   EXPECT_EQ(std::system((make + "-q all").c_str()), 0);
+  // The other targets: the beat at X0, the observations, a two-level sweep, whose figures the
+  // report then shows.
+  const int more = std::system((make +
+                                "SWEEP_PARAMS=lv.R_p SWEEP_LEVELS=2 beat observations "
+                                "sensitivity > " +
+                                (p / "more.log").string() + " 2>&1 && " + make + "report >> " +
+                                (p / "more.log").string() + " 2>&1")
+                                   .c_str());
+  ASSERT_EQ(more, 0) << test::read_text(p / "more.log");
+  for (const char* f : {"sim/beat.csv", "volumes/observations.csv", "sensitivity/oat/analysis/done",
+                        "sensitivity/oat/observations.csv"})
+    EXPECT_TRUE(fs::exists(p / f)) << f;
+  EXPECT_NE(test::read_text(p / "report/report.md").find("## Sensitivity"), std::string::npos);
   // The cohort of this one patient.
   const auto c =
       test::run_tool("heart-report", fmt::format("-q --cohort {0} -o {0}/cohort", p.string()));
@@ -150,12 +163,13 @@ TEST(PatientPipeline, SyntheticPatientKilledResumedCalibratedAndReported) {
 }
 
 TEST(PatientPipeline, ASecondMakeOnTheSameFolderIsRefused) {
-  // A stand-in heart-mesh that takes 3 s: the second make, started meanwhile, stops at once
-  // with exit 2 and says why; once the first is done the folder is free again.
+  // A stand-in heart-mesh that takes 5 s: the second make, started meanwhile, waits 2 s for
+  // the lock, then stops with exit 2 and says why; once the first is done the folder is free
+  // again.
   const fs::path d = test::temp_dir(), bin = d / "bin", p = d / "patient";
   fs::create_directories(bin);
   fs::create_directories(p);
-  std::ofstream(bin / "heart-mesh") << "#!/bin/sh\nsleep 3\nexit 1\n";
+  std::ofstream(bin / "heart-mesh") << "#!/bin/sh\nsleep 5\nexit 1\n";
   fs::permissions(bin / "heart-mesh", fs::perms::owner_all);
   std::ofstream(p / "labels.mha") << "";
   const std::string make = make_command(p, bin.string());
@@ -172,4 +186,16 @@ TEST(PatientPipeline, ASecondMakeOnTheSameFolderIsRefused) {
   EXPECT_EQ(WEXITSTATUS(third), 2);  // the stand-in fails: make's own exit status
   EXPECT_EQ(test::read_text(d / "third.log").find("in use"), std::string::npos)
       << test::read_text(d / "third.log");
+}
+
+TEST(PatientPipeline, AMissingInputNamesWhatIsExpected) {
+  // No label map and no mesh: the first stage says what it needs, exit 2.
+  const fs::path p = test::temp_dir() / "empty";
+  fs::create_directories(p);
+  const int rc = std::system((make_command(p) + "all > " + (p / "log").string() + " 2>&1").c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  const std::string log = test::read_text(p / "log");
+  EXPECT_NE(log.find("labels.mha: missing: the patient's end-diastolic label map"),
+            std::string::npos)
+      << log;
 }

@@ -289,7 +289,7 @@ BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
   BcsField bcs(params.active, nc);
 
   // Preload: the cavities inflated to the atrial pressures at t = 0, muscle relaxed.
-  Points x = model.preload(options.preload_guess);
+  Points x = model.preload();
   double P[2], V[2];
   circulation::VentricleState state[2];
   for (int v = 0; v < nv; ++v) {

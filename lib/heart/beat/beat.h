@@ -47,8 +47,6 @@ struct BeatOptions {
   // The stress-free reference positions (heart/beat/unloaded_reference.h), or null: the mesh
   // itself is taken as unloaded.
   const Points* reference = nullptr;
-  // A state near the preloaded one to start its Newton iteration from (null: the load ramp).
-  const Points* preload_guess = nullptr;
   // Called after every converged step with the positions (for a series output).
   std::function<void(int step, double t, const Points& x)> on_step;
 };
