@@ -1,5 +1,7 @@
 #include "support/test_support.h"
 
+#include "heart/io/csv.h"
+
 #include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -72,6 +74,15 @@ SurfaceMesh closed_ellipsoid(double a, double b, double c, int nt, int np) {
       s.triangles.push_back({id(i, k), id(i + 1, k + 1), id(i + 1, k)});
     }
   return s;
+}
+
+std::map<std::string, double> read_quantities(const fs::path& path) {
+  const io::Table t = io::read_csv(path);
+  const auto& names = t.text("quantity");
+  const auto values = t.numbers("value");
+  std::map<std::string, double> q;
+  for (std::size_t i = 0; i < names.size(); ++i) q[names[i]] = values[i];
+  return q;
 }
 
 }  // namespace heart::test

@@ -159,13 +159,7 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
                                                       "--summary {0}/us.csv",
                                                       ds, mesh));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  auto rows = [&](const std::string& name) {
-    const io::Table t = io::read_csv(d / name);
-    std::map<std::string, double> q;
-    for (std::size_t i = 0; i < t.text("quantity").size(); ++i)
-      q[t.text("quantity")[i]] = t.numbers("value")[i];
-    return q;
-  };
+  auto rows = [&](const std::string& name) { return test::read_quantities(d / name); };
   auto u = rows("us.csv");
   EXPECT_LE(u["unload_distance_mm"], 1e-3);
   EXPECT_LT(u["unload_reference_V_LV_mL"], u["unload_image_V_LV_mL"]);
@@ -263,12 +257,7 @@ void run_sample_beat(const fs::path& d, const std::string& phantom_args) {
 }
 
 std::map<std::string, double> summary_of(const fs::path& d) {
-  const io::Table b = io::read_csv(d / "b.csv");
-  std::map<std::string, double> q;
-  const auto& names = b.text("quantity");
-  const auto values = b.numbers("value");
-  for (std::size_t i = 0; i < names.size(); ++i) q[names[i]] = values[i];
-  return q;
+  return test::read_quantities(d / "b.csv");
 }
 
 // DESIGN.md's physiology of a default beat (folder d of run_sample_beat), with the floors of

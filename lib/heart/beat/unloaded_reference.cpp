@@ -15,8 +15,14 @@ UnloadedReference unload_reference(const TetMesh& mesh, const SurfaceMesh& surfa
     fail_input("{}: the starting reference has {} points, the mesh {}", source, start->cols(),
                mesh.points.cols());
   UnloadedReference u;
+  // The cavities (built on the mesh, whatever the reference) and pressures of the first model.
+  std::vector<Cavity> cavities;
   auto load = [&](const Points& X, const Points* guess) {
     BeatModel m(mesh, surfaces, params, model, source, &X);
+    if (cavities.empty()) {
+      cavities = m.cavities;
+      for (int v = 0; v < m.ventricles(); ++v) u.preload_pressure[v] = m.preload_pressure[v];
+    }
     Points x = m.preload(guess);
     u.solver.add(m.solver->totals());
     return x;
@@ -27,13 +33,10 @@ UnloadedReference unload_reference(const TetMesh& mesh, const SurfaceMesh& surfa
   } catch (const RuntimeError& e) {
     fail_runtime("{}: unloading to the end-diastolic pressures failed: {}", source, e.what());
   }
-  // The state at the answer, and the cavities' volumes.
-  BeatModel m(mesh, surfaces, params, model, source, &u.reference);
-  u.ventricles = m.ventricles();
+  u.ventricles = static_cast<int>(cavities.size());
   for (int v = 0; v < u.ventricles; ++v) {
-    u.image_volume[v] = cavity_volume(m.cavities[v], mesh.points);
-    u.reference_volume[v] = cavity_volume(m.cavities[v], u.reference);
-    u.preload_pressure[v] = m.preload_pressure[v];
+    u.image_volume[v] = cavity_volume(cavities[v], mesh.points);
+    u.reference_volume[v] = cavity_volume(cavities[v], u.reference);
     spdlog::info("{} unloaded from {:.2f} mL at {:.3f} kPa to {:.2f} mL ({:+.1f}%)",
                  v == 0 ? "LV" : "RV", u.image_volume[v] / units::mL,
                  u.preload_pressure[v] / units::kPa, u.reference_volume[v] / units::mL,
