@@ -24,7 +24,7 @@ heart_test(test_mesh mesh/test_cavity.cpp mesh/test_surface_repair.cpp mesh/test
 heart_test(test_observe observe/test_curve.cpp observe/test_observations.cpp)
 heart_test(test_linalg linalg/test_sparse_cholesky.cpp linalg/test_supernodal_ldl.cpp)
 heart_test(test_phantom phantom/test_phantom.cpp)
-heart_test(test_beat beat/test_beat.cpp)
+heart_test(test_beat beat/test_beat.cpp beat/test_time_scheme.cpp)
 heart_test(test_calibrate calibrate/test_unscented.cpp calibrate/test_design.cpp
            calibrate/test_observation_vector.cpp)
 heart_test(test_circulation circulation/test_circulation.cpp)

@@ -110,9 +110,15 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
                                                    ds, mesh));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const io::Table t = io::read_csv(d / "curves.csv");
-  EXPECT_EQ(t.numbers("t_s").size(), 41u);  // t = 0 and 40 steps
+  // t = 0 and 40 steps, or more where a step whose Newton iteration failed was halved (at
+  // this coarse dt, one), to the end of the beat.
+  const auto times = t.numbers("t_s");
+  const auto steps = static_cast<std::size_t>(test::read_quantities(d / "sum.csv")["steps"]);
+  EXPECT_GE(times.size(), 41u);
+  EXPECT_EQ(times.size(), steps + 1);
+  EXPECT_NEAR(times.back(), 0.93, 1e-9);
   for (const char* c : {"V_LV_mL", "P_LV_kPa", "Par_LV_kPa", "Pat_LV_kPa", "q_LV_mL_s"})
-    EXPECT_EQ(t.numbers(c).size(), 41u) << c;
+    EXPECT_EQ(t.numbers(c).size(), times.size()) << c;
   EXPECT_EQ(t.text("phase_LV").front(), "iso_contraction");
   EXPECT_TRUE(fs::exists(d / "series.pvd"));
   EXPECT_TRUE(fs::exists(d / "series_00040.vtu"));
@@ -223,8 +229,11 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
                                  "{0}/brutal.yaml -o {0}/curves.csv --summary {0}/sum.csv",
                                  ds));
   EXPECT_EQ(r.exit_code, 1) << r.err;
-  for (const char* part : {"the beat stopped at t = 0.0232 s (step 1 of 40)",
-                           "inverted an element (first cell", "residual (mL) per iteration:"})
+  // The full step's failure first (a step that fails is halved three times before the beat
+  // stops), then the last halving's.
+  for (const char* part :
+       {"the beat stopped at t = 0.0232 s (step 1, 23.250 ms)", "inverted an element (first cell",
+        "residual (mL) per iteration:", "halved to 2.906 ms, from t = 0.0000 s"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
   EXPECT_FALSE(fs::exists(d / "curves.csv"));
   EXPECT_FALSE(fs::exists(d / "sum.csv"));
@@ -291,8 +300,8 @@ void expect_physiological(const fs::path& d, double rv_kpa_min, double power_min
 TEST(HeartSimulate, PhantomBeatIsPhysiological) {
   // The sample patient's pipeline on the phantom at about 20k tetrahedra, one default beat:
   // DESIGN.md's physiology, all four phases in order in both ventricles, an ejection of
-  // 250-350 ms at a peak flow of 300-700 mL/s at 30 frames. Measured: LV EF 56.5%, peak
-  // 15.74 kPa, ejection 264 ms, 672 mL/s; RV EF 50.8%, 3.23 kPa.
+  // 250-350 ms at a peak flow of 300-700 mL/s at 30 frames. Measured (BDF2): LV EF 55.7%,
+  // peak 16.07 kPa, ejection 257 ms, 696 mL/s; RV EF 48.7%, 4.43 kPa, ejection 260 ms.
   const fs::path d = test::temp_dir();
   run_sample_beat(d, "");
   if (HasFatalFailure()) return;

@@ -79,8 +79,11 @@ struct BeatSummary {
   double beat_change = 0;
   int ventricles = 1;
   int steps = 0, step_iterations = 0;  // time steps, and their Newton iterations
-  mech::SolverTotals solver;           // all the Newton work, the static preload's included
-  double max_final_residual = 0;       // N
+  int rejected_steps = 0;              // adaptive steps tried again shorter
+  int stalled_steps = 0;          // steps whose Newton stalled within 10x its tolerances, accepted
+  mech::SolverTotals solver;      // all the Newton work, the static preload's included
+  double max_final_residual = 0;  // N
+  double force_tolerance = 0;     // N, Newton's on the forces (1e-4 of 10 kPa's)
   // The largest distance of the preloaded state from the mesh (m): the preload's displacement
   // of the image, or with an unloaded reference what the unloading left.
   double preload_distance = 0;

@@ -1,5 +1,6 @@
 #include "heart/beat/beat_parameters.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "heart/core/error.h"
@@ -20,8 +21,13 @@ namespace heart::beat {
 //    periodic from the start: over three beats the end-diastolic arterial pressures go 10.5,
 //    10.24, 10.20, 10.19 kPa (aortic) and 1.40, 1.48, 1.53, 1.55 kPa (pulmonary) on the 10k
 //    phantom (with 3 and 0.5 kPa the aortic one fell to 7 kPa);
-//  - RV Windkessel: the pulmonary resistance about 1/7 of the systemic one, a similar tau
-//    (so a larger compliance), small impedance and inertance;
+//  - RV Windkessel: a similar tau (so a larger compliance), small impedance and inertance;
+//    the pulmonary resistance 25 MPa s/m^3 (3.1 Wood units, the upper normal) and impedance 2,
+//    with the LV's Z_c 3.5 (was 3), set again when the beat became time-converged (BDF2,
+//    docs/beat_time.md): backward Euler at 4 steps per frame had lengthened the RV's
+//    ejection by 35 ms, and at the converged limit it was 234 ms with R_p 10 and Z_c 1,
+//    below DESIGN.md's 250 ms; now LV EF 55.7%, 16.1 kPa, ejection 257 ms, 696 mL/s at 30
+//    frames, RV EF 48.7%, 4.4 kPa, ejection 260 ms on the 20k phantom;
 //  - atrial and arterial pressures: Schaeffler and Schmidt 1999 ranges (LA 6-8 mmHg with a
 //    kick to about 12 mmHg, RA 2-5 mmHg, aortic diastolic 80 mmHg, pulmonary 10 mmHg);
 //  - valve conductances: near-ideal valves (1 L/s per kPa), K_iso four orders smaller so that
@@ -39,6 +45,13 @@ const io::ParameterSchema& beat_schema() {
       {"beat.frames", "1", 30, 0, 1000,
        "image frames per beat; dt = period / (4 frames), or period / 120 when 0"},
       {"beat.steps_per_frame", "1", 4, 1, 100, "time steps per image frame"},
+      {"beat.order", "1", 2, 1, 2,
+       "time scheme: 1 backward Euler, 2 BDF2 (second order; heart/beat/time_scheme.h)"},
+      {"beat.step_tolerance", "1", 0, 0, 0.01,
+       "adaptive steps: local error of the cavity volumes per step, relative to EDV (0: fixed "
+       "steps of steps_per_frame)"},
+      {"beat.max_steps_per_frame", "1", 16, 1, 256,
+       "adaptive steps: the finest subdivision of a frame (a power of two)"},
       {"active.stress_scale", "1", 0.07, 1e-4, 1,
        "multiplies sigma0, k0 and mu (see the schema's header)"},
       {"active.sigma0", "MPa", 7, 0, 100, "maximal active stress", 4, 10},
@@ -75,15 +88,15 @@ const io::ParameterSchema& beat_schema() {
       {"atrium.width", "1", 0.015, 1e-4, 0.2, "atrial sigmoid width, fraction of the period"},
       {"lv.R_p", "MPa.m^-3.s", 70, 1, 1e4, "LV Windkessel peripheral resistance", 30, 300},
       {"lv.tau", "s", 1.0, 0.01, 100, "LV Windkessel characteristic time R_p C", 0.4, 2},
-      {"lv.Z_c", "MPa.m^-3.s", 3, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
+      {"lv.Z_c", "MPa.m^-3.s", 3.5, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
       {"lv.L", "kPa.s^2.m^-3", 10, 0, 1e6, "LV Windkessel inertance", 1, 100},
       {"lv.P_ve", "kPa", 6.5, 0, 20, "LV Windkessel asymptotic (venous) pressure"},
       {"lv.P_ar0", "kPa", 10.5, 0, 30, "initial aortic pressure"},
       {"lv.P_at0", "kPa", 1.0, 0, 10, "left atrial pressure (and end-diastolic preload)"},
       {"lv.P_at_max", "kPa", 1.6, 0, 10, "left atrial pressure at the kick's top"},
-      {"rv.R_p", "MPa.m^-3.s", 10, 0.1, 1e4, "RV Windkessel peripheral resistance"},
+      {"rv.R_p", "MPa.m^-3.s", 25, 0.1, 1e4, "RV Windkessel peripheral resistance"},
       {"rv.tau", "s", 1.0, 0.01, 100, "RV Windkessel characteristic time R_p C"},
-      {"rv.Z_c", "MPa.m^-3.s", 1, 0, 1e3, "RV Windkessel characteristic impedance"},
+      {"rv.Z_c", "MPa.m^-3.s", 2, 0, 1e3, "RV Windkessel characteristic impedance"},
       {"rv.L", "kPa.s^2.m^-3", 1, 0, 1e6, "RV Windkessel inertance"},
       {"rv.P_ve", "kPa", 1.0, 0, 20, "RV Windkessel asymptotic (venous) pressure"},
       {"rv.P_ar0", "kPa", 1.4, 0, 30, "initial pulmonary arterial pressure"},
@@ -93,12 +106,37 @@ const io::ParameterSchema& beat_schema() {
   return schema;
 }
 
+namespace {
+constexpr int kFixedStepHalvings = 3;
+}  // namespace
+
 BeatParameters beat_parameters(const io::Parameters& p) {
   BeatParameters b;
   b.period = p.si("beat.period");
   const double frames = std::round(p.si("beat.frames"));
   const double per = std::round(p.si("beat.steps_per_frame"));
-  b.dt = frames > 0 ? b.period / (frames * per) : b.period / 120;
+  const double order = p.si("beat.order");
+  if (order != 1 && order != 2)
+    fail_input("beat.order: 1 (backward Euler) or 2 (BDF2) expected, not {}", order);
+  b.scheme = order == 2 ? TimeScheme::bdf2 : TimeScheme::backward_euler;
+  StepControl& sc = b.steps;
+  sc.tolerance = p.si("beat.step_tolerance");
+  if (!sc.adaptive()) {
+    // Fixed steps: frames x steps_per_frame per beat, or 120 when frames is 0; a step whose
+    // Newton iteration fails is tried again as halves, down to an eighth.
+    sc.max_level = sc.start_level = kFixedStepHalvings;
+    sc.ticks_per_beat = (frames > 0 ? static_cast<long>(frames * per) : 120) << kFixedStepHalvings;
+  } else {
+    const double finest = std::round(p.si("beat.max_steps_per_frame"));
+    int levels = 0;
+    while ((1L << levels) < finest) ++levels;
+    if ((1L << levels) != finest)
+      fail_input("beat.max_steps_per_frame: a power of two expected, not {}", finest);
+    sc.max_level = levels;
+    sc.start_level = std::max(0, levels - 2);
+    sc.ticks_per_beat = static_cast<long>(frames > 0 ? frames : 30) << levels;
+  }
+  sc.tick = b.period / static_cast<double>(sc.ticks_per_beat);
   const double scale = p.si("active.stress_scale");
   auto& a = b.active;
   a.sigma0 = scale * p.si("active.sigma0");

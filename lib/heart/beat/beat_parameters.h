@@ -13,6 +13,7 @@
 // 7 MPa then acts as 490 kPa. E_s is not scaled: it stays large against the active stress, so
 // that the series element is stiff, as the paper's model intends. With --plain-p1 and a scale of 1
 // the paper's setting is reproduced literally.
+#include "heart/beat/time_scheme.h"
 #include "heart/circulation/ventricle_flow.h"
 #include "heart/io/parameters.h"
 #include "heart/mech/bcs.h"
@@ -37,7 +38,8 @@ struct BoundaryParameters {
 
 struct BeatParameters {
   double period = 0;  // s
-  double dt = 0;      // s
+  TimeScheme scheme = TimeScheme::backward_euler;
+  StepControl steps;
   mech::BcsParameters active;
   PassiveParameters passive;
   BoundaryParameters boundary;

@@ -17,7 +17,10 @@ BcsControl bcs_control(const BcsParameters& p, double t0, double t1, double td, 
     f = t0 >= td && t0 <= tr ? 1.0 : 0.0;
   } else if (period > 0) {
     const double k = std::floor(t0 / period);
-    f = std::min(1.0, (overlap(k * period) + overlap((k - 1) * period)) / (t1 - t0));
+    // The beats before and, for a window that reaches past the end of the beat, after.
+    f = std::min(
+        1.0,
+        (overlap(k * period) + overlap((k - 1) * period) + overlap((k + 1) * period)) / (t1 - t0));
   } else {
     f = overlap(0) / (t1 - t0);
   }

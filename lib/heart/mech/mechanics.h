@@ -124,6 +124,7 @@ struct NewtonOptions {
 
 struct NewtonReport {
   bool converged = false;
+  bool stalled = false;  // converged: accepted where the line search stalled near the tolerance
   int iterations = 0;
   int factorisations = 0;
   int lu_factorisations = 0;       // of those, by LU (non-symmetric tangents)

@@ -115,13 +115,22 @@ void Solid::set_fibre_stress(const FibreStress* law) {
 }
 
 void Solid::set_viscosity(double eta, double dt, const Points& x_n) {
+  set_viscosity(eta, dt, x_n, x_n, 1, 0);
+}
+
+void Solid::set_viscosity(double eta, double dt, const Points& x_n, const Points& x_prev,
+                          double w_n, double w_prev) {
   viscosity_ = eta > 0 ? eta / dt : 0;
   strain_n_.clear();
   if (viscosity_ == 0) return;
   strain_n_.resize(mesh_.tets.size());
+  auto strain = [&](const Points& x, std::size_t c) -> Sym6 {
+    const Eigen::Matrix3d F = deformation_gradient(x, c);
+    return to_voigt(0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity()));
+  };
   for (std::size_t c = 0; c < mesh_.tets.size(); ++c) {
-    const Eigen::Matrix3d F = deformation_gradient(x_n, c);
-    strain_n_[c] = to_voigt(0.5 * (F.transpose() * F - Eigen::Matrix3d::Identity()));
+    strain_n_[c] = strain(x_n, c);
+    if (w_prev != 0) strain_n_[c] = w_n * strain_n_[c] + w_prev * strain(x_prev, c);
   }
 }
 

@@ -91,6 +91,11 @@ class Solid final : public SolidBody {
   // Kelvin-Voigt matrix viscosity over one backward Euler step from x_n: the second
   // Piola-Kirchhoff stress eta (E - E_n)/dt, the potential eta/(2 dt) |E - E_n|^2. eta = 0: none.
   void set_viscosity(double eta, double dt, const Points& x_n);
+  // The same from a blended start strain E_0 = w_n E(x_n) + w_prev E(x_prev) (BDF2 as a
+  // backward Euler step, heart/beat/time_scheme.h): blending the strains, not the positions,
+  // keeps the strain rate second order.
+  void set_viscosity(double eta, double dt, const Points& x_n, const Points& x_prev, double w_n,
+                     double w_prev);
   // e_1D per cell at x.
   std::vector<double> fibre_strains(const Points& x) const;
   // For energy balances: the stored (passive, volumetric) energy at x, without the viscous
