@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
-# Benchmark: one default beat (0.93 s, dt = 7.75 ms, 120 steps) of heart-simulate on the phantom
+# Benchmark: one default beat (0.93 s, 120 BDF2 steps of 7.75 ms) of heart-simulate on the phantom
 # meshed at about 20k, 40k and 80k tetrahedra (or the targets given), with fibres and
 # activation from both endocardia as the pipeline makes them. Prints per mesh: wall time and
 # peak memory (/usr/bin/time), Newton iterations per step, factorisations, CG iterations on
 # reused factors, the largest final residual, time in assembly and in linear solves, and the
 # beat's physiology (EF, peak pressures, stroke volumes, LV power) and its energy imbalance (in %
-# of the active work: backward Euler's own dissipation), so that its convergence
+# of the active work: the time scheme's own dissipation), so that its convergence
 # under refinement shows. Usage: bench/beat.sh [TARGET...]   (build first)
 source "$(dirname "$0")/common.sh"
 printf 'region,t_ms\nlv,0\nrv,0\n' > "$work/onsets.csv"

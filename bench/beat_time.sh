@@ -1,18 +1,21 @@
 #!/usr/bin/env bash
 # Benchmark: the beat's time schemes on the phantom meshed at about 20k, 40k and 80k
-# tetrahedra (or the targets given). Per mesh, one default beat of each scheme (backward Euler
-# and BDF2 at 4 steps per frame; with OLD_BIN=DIR also DIR/heart-simulate, a build of
-# another commit, at its own defaults) and a time-converged reference (BDF2 at 16 steps per
-# frame). Prints wall time, peak memory, steps, Newton iterations, factorisations, CG
-# iterations, assembly and solve seconds, and the largest error against the reference of the
-# observations the calibration uses: V_min, q_max, q_min, EDV, ESV, EF (both ventricles, at 30
-# frames, as heart-observe --resample-frames computes them) and the peak pressures.
+# tetrahedra (or the targets given). Per mesh: backward Euler at 4 steps per frame (the old
+# default scheme), BDF2 at the defaults (5 steps per frame), with OLD_BIN=DIR also
+# DIR/heart-simulate (a build of another commit, at this build's default parameters less its
+# time-scheme keys), and a time-converged reference (BDF2 at 16 steps per frame). Prints wall
+# time, peak memory, steps, Newton iterations, factorisations, CG iterations, assembly and
+# solve seconds, and the largest error against the reference of the observations the
+# calibration uses: V_min, q_max, q_min, EDV, ESV, EF (both ventricles, at 30 frames, as
+# heart-observe --resample-frames computes them) and the peak pressures.
 # Usage: bench/beat_time.sh [TARGET...]   (build first)
 source "$(dirname "$0")/common.sh"
 printf 'region,t_ms\nlv,0\nrv,0\n' > "$work/onsets.csv"
-printf 'beat: {order: 1}\n' > "$work/be.yaml"
+printf 'beat: {order: 1, steps_per_frame: 4}\n' > "$work/be.yaml"
 printf 'beat: {order: 2}\n' > "$work/bdf2.yaml"
 printf 'beat: {order: 2, steps_per_frame: 16}\n' > "$work/reference.yaml"
+"$bin/heart-simulate" --print-defaults "$work/defaults.yaml"
+grep -vE '^  (order|step_tolerance|max_steps_per_frame):' "$work/defaults.yaml" > "$work/old.yaml"
 printf '%6s %-10s %7s %7s %5s %6s %6s %6s %7s %7s %9s\n' tets scheme wall_s peak_MB steps newton \
   factor cg assem_s solve_s max_err_%
 # observe NAME: the observations and peak pressures of $work/NAME.csv, one value per line.
@@ -38,7 +41,7 @@ beats() {
   local name
   for name in "${rows[@]}"; do
     case $name in
-      old) run old "$OLD_BIN/heart-simulate" ;;
+      old) run old "$OLD_BIN/heart-simulate" --params "$work/old.yaml" ;;
       reference) cp "$work/reference.time" "$work/time" ;;
       *) run "$name" "$bin/heart-simulate" --params "$work/$name.yaml" ;;
     esac

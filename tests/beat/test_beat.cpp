@@ -20,8 +20,10 @@ using namespace heart;
 
 namespace {
 
-// A small cavity (2.5 mL): arterial resistance and valves scaled to it.
+// A small cavity (2.5 mL): arterial resistance and valves scaled to it; 4 steps per frame, so
+// that frames 10, 20, 40 are dt = T/40, T/80, T/160.
 const char* kEllipsoid = R"(
+beat: {steps_per_frame: 4}
 active: {stress_scale: 0.05, l_ref: 2.2 um, l_min: 1.5 um, l_max: 2.3 um}
 lv: {P_ar0: 6 kPa, P_ve: 1 kPa, R_p: 3000 MPa.m^-3.s, Z_c: 100 MPa.m^-3.s}
 valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_ar: 20 mL/s/kPa}

@@ -218,7 +218,7 @@ TEST(HeartSimulate, AnElementInvertedDuringTheBeatStopsItWithTheTimeAndTheCell) 
   const std::string ds = d.string();
   ASSERT_NO_FATAL_FAILURE(activated_ellipsoid(d));
   test::RunResult r;
-  std::ofstream(d / "brutal.yaml") << R"(beat: {frames: 10}
+  std::ofstream(d / "brutal.yaml") << R"(beat: {frames: 10, steps_per_frame: 4}
 active: {stress_scale: 1, sigma0: 100 MPa, k0: 0 MPa, E_s: 1000 MPa, mu: 0 MPa.s, k_ATP: 1000 1/s}
 passive: {viscosity: 0 kPa.s}
 lv: {P_ar0: 6 kPa, P_ve: 1 kPa, R_p: 3000 MPa.m^-3.s, Z_c: 100 MPa.m^-3.s}

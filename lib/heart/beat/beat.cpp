@@ -255,6 +255,444 @@ struct Coupled {
   }
 };
 
+// The repolarisation times per cell, checked against the activation's.
+std::vector<double> repolarisation(const TetMesh& mesh, const std::vector<double>& td,
+                                   const std::string& source) {
+  std::vector<double> tr = cell_means(mesh, "repolarisation_ms", source);
+  for (std::size_t c = 0; c < tr.size(); ++c)
+    if (!(tr[c] >= td[c]))
+      fail_input("{}: cell {} repolarises ({} ms) before it activates ({} ms)", source, c,
+                 tr[c] / units::ms, td[c] / units::ms);
+  return tr;
+}
+
+// One run of the beat in the pieces of a time-stepping program: the setup (the model, its
+// preload, the run's tolerances), one step (solved from the scheme's blended start, then
+// kept or rejected) and the output (the curves' rows, the summary). The state at t_n and,
+// for BDF2, at t_{n-1} (at rest before the first step) is the run's.
+class BeatRun {
+ public:
+  BeatRun(const TetMesh& mesh, const SurfaceMesh& surfaces, const BeatParameters& params,
+          const BeatOptions& options, const std::string& source);
+  bool done() const { return tick_ >= total_ticks_; }
+  // One step at the grid's current level, kept, or rejected (nothing kept) and the level
+  // halved. RuntimeError when a step of one tick fails.
+  void step();
+  BeatResult finish();
+
+ private:
+  // A step being tried: its times, the scheme's start, the solved state.
+  struct Trial {
+    int level = 0;
+    long end_tick = 0;
+    double t0 = 0, t1 = 0, dt = 0, t_in_beat = 0;
+    StepWeights w;
+    mech::Inertia inertia;
+    double V0[2] = {0, 0};
+    circulation::VentricleState s0[2];
+    Points x;
+    double P[2] = {0, 0};
+    mech::NewtonReport report;
+    double error = 0;  // the largest local error in units of the tolerance (adaptive steps)
+  };
+  // Per beat: EDV (start), ESV, peak pressure, PV area, ejection time.
+  struct BeatFigures {
+    double EDV[2], ESV[2], peak[2], work[2];
+    double ejection_start[2], ejection_time[2];  // s; the start is < 0 while the valve is shut
+  };
+
+  void set_tolerances();
+  Trial begin(int level);
+  bool solve(Trial& s);  // false: rejected
+  void accept(Trial& s);
+  void keep_energy(const Trial& s);
+  void advance_history(const Trial& s);
+  void start_beat();
+  void add_row(double t, const circulation::Outflow* o);
+  void reject(const Trial& s, const std::string& why);
+
+  const Stopwatch clock_;
+  const BeatParameters& params_;
+  const BeatOptions& options_;
+  const std::vector<double> td_, tr_;
+  BeatModel model_;
+  const std::vector<Cavity>& cavities_;
+  const int nv_;
+  const circulation::VentricleCirculation* circ_[2];
+  const StepControl& sc_;
+  const long total_ticks_;
+  const std::vector<double> mass_;
+  BcsField bcs_;
+  BeatResult result_;
+  BeatSummary& sum_ = result_.summary;
+  double force_tol_ = 0, vol_tol_ = 0;
+  // The state at t_n and t_{n-1}.
+  Points x_, v_n_, x_prev_, v_prev_;
+  double P_[2] = {0, 0}, V_[2] = {0, 0}, P_prev_[2] = {0, 0}, V_prev_[2] = {0, 0};
+  circulation::VentricleState state_[2], state_prev_[2];
+  double h_prev_ = 0;
+  long tick_ = 0;  // the time, in ticks of the step grid
+  int level_ = 0, steps_ = 0;
+  // The energy balance's running terms.
+  std::vector<double> e1d_, sigma_;
+  double stored_ = 0, boundary_ = 0;
+  std::vector<BeatFigures> beats_;
+  double es_volume_ = std::numeric_limits<double>::infinity();
+  // The last three accepted times and volumes, for the step's error estimate.
+  double hist_t_[3] = {0, 0, 0}, hist_V_[2][3] = {};
+  int history_ = 0;
+  std::string first_failure_;  // of the step being tried, before halvings
+};
+
+BeatRun::BeatRun(const TetMesh& mesh, const SurfaceMesh& surfaces, const BeatParameters& params,
+                 const BeatOptions& options, const std::string& source)
+    : params_(params),
+      options_(options),
+      td_(cell_means(mesh, "activation_ms", source)),
+      tr_(repolarisation(mesh, td_, source)),
+      model_(mesh, surfaces, params, options.model, source, options.reference),
+      cavities_(model_.cavities),
+      nv_(model_.ventricles()),
+      circ_{&params.lv, &params.rv},
+      sc_(params.steps),
+      total_ticks_(params.steps.ticks_per_beat * options.beats),
+      mass_(mech::lumped_mass(model_.reference_mesh, params.passive.density)),
+      bcs_(params.active, mesh.tets.size()) {
+  mech::Solid& solid = *model_.solid;
+  // Preload: the cavities inflated to the atrial pressures at t = 0, muscle relaxed.
+  x_ = model_.preload();
+  for (int v = 0; v < nv_; ++v) {
+    P_[v] = model_.preload_pressure[v];
+    state_[v].artery = {params.P_ar0[v], 0, 0};
+    state_[v].phase = Phase::iso_contraction;
+  }
+  bcs_.relax(solid.fibre_strains(x_));
+  sum_.preload_distance = (x_ - mesh.points).colwise().norm().maxCoeff();
+  if (options.reference && sum_.preload_distance > 0.05 * units::mm)
+    spdlog::warn(
+        "the preloaded reference lies up to {:.3f} mm from the image's mesh: it was unloaded "
+        "with other passive parameters or end-diastolic pressures (heart-unload)",
+        sum_.preload_distance / units::mm);
+  for (int v = 0; v < nv_; ++v) {
+    V_[v] = cavity_volume(cavities_[v], x_);
+    spdlog::info(
+        "{} preloaded to {:.3f} kPa: volume {:.2f} mL (image mesh {:.2f} mL{}); P_ar {:.2f} kPa",
+        v == 0 ? "LV" : "RV", P_[v] / units::kPa, V_[v] / units::mL,
+        cavity_volume(cavities_[v], mesh.points) / units::mL,
+        options.reference ? fmt::format(", unloaded reference {:.2f} mL",
+                                        cavity_volume(cavities_[v], model_.reference()) / units::mL)
+                          : std::string(),
+        params.P_ar0[v] / units::kPa);
+  }
+  solid.set_fibre_stress(&bcs_);
+  set_tolerances();
+  result_.curves.set_columns({"t_s", "V_LV_mL", "V_RV_mL", "P_LV_kPa", "P_RV_kPa", "Par_LV_kPa",
+                              "Par_RV_kPa", "Pat_LV_kPa", "Pat_RV_kPa", "q_LV_mL_s", "q_RV_mL_s",
+                              "phase_LV", "phase_RV"});
+  add_row(0, nullptr);
+  v_n_ = v_prev_ = Points::Zero(3, mesh.points.cols());
+  x_prev_ = x_;
+  for (int v = 0; v < 2; ++v) V_prev_[v] = V_[v], P_prev_[v] = P_[v], state_prev_[v] = state_[v];
+  sum_.ventricles = nv_;
+  e1d_ = solid.fibre_strains(x_);
+  sigma_.assign(mesh.tets.size(), 0.0);  // relaxed: no stress
+  stored_ = solid.stored_energy(x_);
+  boundary_ = model_.mechanics->boundary_energy(x_);
+  level_ = sc_.start_level;
+  start_beat();
+  advance_history(Trial{});
+}
+
+void BeatRun::set_tolerances() {
+  // Fixed tolerances for the whole run (results must vary smoothly with the parameters): the
+  // forces of 10 kPa on the cavities times 1e-4, or what round-off leaves; volumes to 1e-6.
+  // On the 20k phantom (docs/beat_time.md) these move every observation by less than 1e-5 of
+  // itself against 1e-9 and 1e-10, at 56% of the Newton iterations; 1e-2 moves the peak
+  // pressure by 0.5%.
+  mech::Mechanics& mech = *model_.mechanics;
+  mech.evaluate(x_, 1.0, nullptr, true);
+  double F = 0;
+  for (int v = 0; v < nv_; ++v) {
+    F += 10 * units::kPa * mech.matrix().restrict(cavity_volume_gradient(cavities_[v], x_)).norm();
+    vol_tol_ = std::max(vol_tol_, 1e-6 * V_[v]);
+  }
+  const double roundoff = 100 * std::numeric_limits<double>::epsilon() *
+                          mech.matrix().diagonal().cwiseAbs().maxCoeff() * x_.cwiseAbs().maxCoeff();
+  force_tol_ = std::max(1e-4 * F, roundoff);
+  sum_.force_tolerance = force_tol_;
+}
+
+void BeatRun::add_row(double t, const circulation::Outflow* o) {
+  auto fmt_num = [](double v) { return io::format_number(v, 10); };
+  std::vector<std::string> row = {fmt_num(t)};
+  auto per = [&](auto value) {
+    for (int v = 0; v < 2; ++v) row.push_back(v < nv_ ? fmt_num(value(v)) : "");
+  };
+  per([&](int v) { return V_[v] / units::mL; });
+  per([&](int v) { return P_[v] / units::kPa; });
+  per([&](int v) { return (o ? o[v].P_ar : state_[v].artery.P) / units::kPa; });
+  per([&](int v) { return (o ? o[v].P_at : P_[v]) / units::kPa; });
+  per([&](int v) { return (o ? o[v].q : 0.0) / (units::mL / units::s); });
+  for (int v = 0; v < 2; ++v)
+    row.push_back(v < nv_ ? std::string(circulation::phase_name(state_[v].phase)) : "");
+  result_.curves.add_row(row);
+}
+
+void BeatRun::start_beat() {
+  sum_.energy = {};
+  BeatFigures b{};
+  for (int v = 0; v < nv_; ++v) {
+    b.EDV[v] = b.ESV[v] = V_[v], b.peak[v] = P_[v], b.work[v] = 0;
+    b.ejection_time[v] = 0;
+    b.ejection_start[v] = state_[v].phase == Phase::ejection ? 0 : -1;
+  }
+  beats_.push_back(b);
+}
+
+BeatRun::Trial BeatRun::begin(int level) {
+  Trial s;
+  // 2^level ticks, less where the grid position is not a multiple of that.
+  s.level = level;
+  while (s.level > 0 && tick_ % (1L << s.level) != 0) --s.level;
+  s.end_tick = tick_ + (1L << s.level);
+  s.t0 = tick_ * sc_.tick, s.t1 = s.end_tick * sc_.tick, s.dt = s.t1 - s.t0;
+  s.t_in_beat = (s.end_tick % sc_.ticks_per_beat) * sc_.tick;
+  // One backward Euler step of length w.h from the blended start (heart/beat/time_scheme.h).
+  const StepWeights& w = s.w = step_weights(params_.scheme, s.dt, h_prev_);
+  s.inertia = {mass_, w.start(x_, x_prev_), w.start(v_n_, v_prev_), w.h, 0};
+  for (int v = 0; v < nv_; ++v) {
+    s.V0[v] = w.start(V_[v], V_prev_[v]);
+    const circulation::WindkesselState &a = state_[v].artery, &b = state_prev_[v].artery;
+    s.s0[v] = {{w.start(a.P, b.P), w.start(a.q, b.q), w.start(a.qdot, b.qdot)}, state_[v].phase};
+  }
+  mech::Solid& solid = *model_.solid;
+  solid.set_viscosity(params_.passive.viscosity, w.h, x_, x_prev_, w.now, w.before);
+  // The controls over the step (backward Euler: its end value is the step's mean), or over
+  // a step's width centred on t_{n+1} (BDF2 evaluates at t_{n+1}: a mean over the step
+  // would lag the contraction by h/2, a first-order error).
+  if (w.before != 0)
+    bcs_.begin_step(s.t1 - 0.5 * s.dt, s.t1 + 0.5 * s.dt, w, td_, tr_, params_.period);
+  else
+    bcs_.begin_step(s.t0, s.t1, w, td_, tr_, params_.period);
+  // The mixed pressures linearised afresh at the step's predictor: the last step's last
+  // tangent was at an iterate within the (loose) tolerance, not at its accepted state, and a
+  // tangent linearised there stalls Newton near the tolerance (the passive filling test).
+  solid.reset_linearisation();
+  // Predictor: constant acceleration and linear pressures from the last two steps (constant
+  // velocity on the first; the state itself if the prediction inverts an element).
+  s.x = x_ + s.dt * v_n_;
+  std::copy(P_, P_ + 2, s.P);
+  if (h_prev_ > 0) {
+    s.x += (0.5 * s.dt * s.dt / h_prev_) * (v_n_ - v_prev_);
+    for (int v = 0; v < nv_; ++v) s.P[v] += (P_[v] - P_prev_[v]) * s.dt / h_prev_;
+  }
+  if (!std::isfinite(model_.mechanics->evaluate(s.x, 1.0, nullptr, false))) {
+    s.x = x_;
+    std::copy(P_, P_ + 2, s.P);
+  }
+  return s;
+}
+
+void BeatRun::reject(const Trial& s, const std::string& why) {
+  ++sum_.rejected_steps;
+  level_ = s.level - 1;
+  spdlog::debug("t = {:.4f} s: step of {:.3f} ms rejected ({}), halved", s.t1, s.dt / units::ms,
+                why);
+}
+
+bool BeatRun::solve(Trial& s) {
+  mech::Mechanics& mech = *model_.mechanics;
+  mech.set_inertia(&s.inertia);
+  const Coupled coupled{mech,
+                        *model_.solver,
+                        cavities_,
+                        circ_,
+                        s.s0,
+                        s.V0,
+                        s.t_in_beat,
+                        s.w.h,
+                        force_tol_,
+                        vol_tol_,
+                        options_.model.newton.max_iterations};
+  try {
+    s.report = coupled.solve(s.x, s.P);
+  } catch (const RuntimeError& e) {
+    mech.set_inertia(nullptr);
+    // The first failure at this time says the most (the full step's inverted elements).
+    if (first_failure_.empty())
+      first_failure_ = fmt::format("the beat stopped at t = {:.4f} s (step {}, {:.3f} ms): {}",
+                                   s.t1, steps_ + 1, s.dt / units::ms, e.what());
+    if (s.level > 0) {
+      // Tried again as halves (the state is as it was).
+      reject(s, e.what());
+      return false;
+    }
+    if (first_failure_.find(e.what()) != std::string::npos) fail_runtime("{}", first_failure_);
+    fail_runtime("{}; halved to {:.3f} ms, from t = {:.4f} s: {}", first_failure_, s.dt / units::ms,
+                 s.t0, e.what());
+  }
+  first_failure_.clear();
+  mech.set_inertia(nullptr);
+  sum_.step_iterations += s.report.iterations;
+  sum_.stalled_steps += s.report.stalled;
+  if (sc_.adaptive() && history_ == 3) {
+    for (int v = 0; v < nv_; ++v)
+      s.error = std::max(s.error, std::abs(bdf2_error(hist_t_, hist_V_[v], s.t1,
+                                                      cavity_volume(cavities_[v], s.x))) /
+                                      (sc_.tolerance * beats_.front().EDV[v]));
+    if (s.error > 1 && s.level > 0) {
+      reject(s, "volume error");
+      return false;
+    }
+  }
+  return true;
+}
+
+void BeatRun::accept(Trial& s) {
+  ++steps_;
+  sum_.max_final_residual = std::max(sum_.max_final_residual, s.report.residuals.back());
+  // Circulation and valve events.
+  circulation::Outflow out[2];
+  BeatFigures& b = beats_.back();
+  for (int v = 0; v < nv_; ++v) {
+    const double Pn = P_[v];
+    const Phase before = state_[v].phase;
+    const double V1 = cavity_volume(cavities_[v], s.x);
+    P_prev_[v] = P_[v];
+    P_[v] = s.P[v];
+    out[v] = circulation::ventricle_outflow(*circ_[v], s.s0[v], P_[v], s.t_in_beat, s.w.h);
+    state_prev_[v] = state_[v];
+    state_[v] = circulation::ventricle_advance(*circ_[v], s.s0[v], out[v], s.w.h);
+    if (state_[v].phase != before) {
+      // The crossing of the threshold pressure, interpolated in the step.
+      const double threshold = (before == Phase::filling || state_[v].phase == Phase::filling)
+                                   ? out[v].P_at
+                                   : out[v].P_open;
+      const double theta =
+          std::clamp((threshold - Pn) / (P_[v] - Pn == 0 ? 1 : P_[v] - Pn), 0.0, 1.0);
+      const double t = s.t0 + theta * s.dt;
+      sum_.events.push_back(fmt::format("{:.5f} {} {}", t, v == 0 ? "LV" : "RV",
+                                        circulation::phase_name(state_[v].phase)));
+      spdlog::info("t = {:.4f} s: {} enters {} at {:.2f} kPa", t, v == 0 ? "LV" : "RV",
+                   circulation::phase_name(state_[v].phase), threshold / units::kPa);
+      const double te = s.t_in_beat - s.dt + theta * s.dt;
+      if (state_[v].phase == Phase::ejection) b.ejection_start[v] = te;
+      if (before == Phase::ejection && b.ejection_start[v] >= 0) {
+        b.ejection_time[v] += te - b.ejection_start[v];
+        b.ejection_start[v] = -1;
+      }
+    }
+    b.work[v] += 0.5 * (P_[v] + Pn) * (V_[v] - V1);  // -(integral of P dV) over the loop
+    sum_.energy.pressure_work += 0.5 * (P_[v] + Pn) * (V1 - V_[v]);
+    V_prev_[v] = V_[v];
+    V_[v] = V1;
+    b.ESV[v] = std::min(b.ESV[v], V1);
+    b.peak[v] = std::max(b.peak[v], P_[v]);
+  }
+  keep_energy(s);  // and the active states and velocities
+  x_prev_ = std::move(x_);
+  x_ = std::move(s.x);
+  // BDF2 keeps its history across valve events: a restart there (a backward Euler step
+  // after each) would hold the volume better in the first isovolumetric steps, but the step
+  // it falls on moves with the parameters, and the observations would jump.
+  h_prev_ = s.dt;
+  tick_ = s.end_tick;
+  advance_history(s);
+  if (sc_.adaptive()) {
+    // The next step: twice as long when the error allows it (an error of h^3, with a margin),
+    // within the frame's grid.
+    level_ = s.level;
+    if (history_ == 3 && s.error * 8 < 0.5) ++level_;
+    level_ = std::clamp(level_, 0, sc_.max_level);
+  } else {
+    level_ = sc_.max_level;  // back to the fixed step once the grid allows (after halvings)
+  }
+  if (tick_ > total_ticks_ - sc_.ticks_per_beat && V_[0] <= es_volume_) {
+    es_volume_ = V_[0];
+    result_.x_end_systole = x_;
+  }
+  add_row(s.t1, out);
+  if (options_.on_step) options_.on_step(steps_, s.t1, x_);
+  spdlog::debug(
+      "t = {:.4f} s: {} Newton iterations, P_LV {:.3f} kPa, V_LV {:.3f} mL, mean tau_c "
+      "{:.2f} kPa",
+      s.t1, s.report.iterations, P_[0] / units::kPa, V_[0] / units::mL,
+      bcs_.mean_tension() / units::kPa);
+  if (tick_ % sc_.ticks_per_beat == 0 && tick_ < total_ticks_) start_beat();
+}
+
+void BeatRun::keep_energy(const Trial& s) {
+  const mech::Solid& solid = *model_.solid;
+  const std::vector<double> e1 = solid.fibre_strains(s.x), sigma1 = bcs_.stresses(e1);
+  const Points v1 = (s.x - s.inertia.x_n) / s.w.h;
+  EnergyBalance& E = sum_.energy;
+  for (std::size_t c = 0; c < e1.size(); ++c)
+    E.active_work -= solid.cell_volumes()[c] * 0.5 * (sigma_[c] + sigma1[c]) * (e1[c] - e1d_[c]);
+  sigma_ = sigma1;
+  // The step's eta |dE/dt|^2 h, from the solid's over its h_eff.
+  E.viscous_dissipation += solid.viscous_dissipation(s.x) * s.dt / s.w.h;
+  const double stored1 = solid.stored_energy(s.x);
+  const double boundary1 = model_.mechanics->boundary_energy(s.x);
+  E.stored_change += stored1 - stored_;
+  E.boundary_change += boundary1 - boundary_;
+  for (Eigen::Index n = 0; n < v1.cols(); ++n)
+    E.kinetic_change += 0.5 * mass_[n] * (v1.col(n).squaredNorm() - v_n_.col(n).squaredNorm());
+  const mech::NodeSprings& springs = model_.constraints.springs;
+  for (std::size_t i = 0; i < springs.damping.size(); ++i)
+    E.boundary_dissipation += springs.damping[i] * s.dt * v1.col(springs.nodes[i]).squaredNorm();
+  stored_ = stored1;
+  boundary_ = boundary1;
+  bcs_.end_step(e1);
+  e1d_ = e1;
+  v_prev_ = std::move(v_n_);
+  v_n_ = v1;
+}
+
+void BeatRun::advance_history(const Trial& s) {
+  if (history_ == 3) {
+    for (int k = 0; k < 2; ++k) {
+      hist_t_[k] = hist_t_[k + 1];
+      for (int v = 0; v < nv_; ++v) hist_V_[v][k] = hist_V_[v][k + 1];
+    }
+    --history_;
+  }
+  hist_t_[history_] = s.t1;
+  for (int v = 0; v < nv_; ++v) hist_V_[v][history_] = V_[v];
+  ++history_;
+}
+
+void BeatRun::step() {
+  Trial s = begin(level_);
+  if (solve(s)) accept(s);
+}
+
+BeatResult BeatRun::finish() {
+  // Summary of the last beat.
+  const BeatFigures& last = beats_.back();
+  for (int v = 0; v < nv_; ++v) {
+    sum_.EDV[v] = last.EDV[v];
+    sum_.ESV[v] = last.ESV[v];
+    sum_.EF[v] = (last.EDV[v] - last.ESV[v]) / last.EDV[v];
+    sum_.peak_P[v] = last.peak[v];
+    sum_.stroke_work[v] = last.work[v];
+    sum_.power[v] = last.work[v] / params_.period;
+    sum_.volume_return[v] = (V_[v] - last.EDV[v]) / last.EDV[v];
+    sum_.ejection_time[v] = last.ejection_time[v];
+  }
+  if (beats_.size() > 1) {
+    const BeatFigures& prev = beats_[beats_.size() - 2];
+    for (int v = 0; v < nv_; ++v)
+      sum_.beat_change =
+          std::max({sum_.beat_change, std::abs(last.EDV[v] - prev.EDV[v]) / prev.EDV[v],
+                    std::abs(last.ESV[v] - prev.ESV[v]) / prev.ESV[v]});
+  }
+  sum_.steps = steps_;
+  sum_.solver = model_.solver->totals();
+  sum_.seconds = clock_.seconds();
+  result_.x = x_;
+  return std::move(result_);
+}
+
 }  // namespace
 
 std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s) {
@@ -297,358 +735,10 @@ std::vector<std::pair<std::string, double>> summary_rows(const BeatSummary& s) {
 BeatResult simulate_beat(const TetMesh& mesh, const SurfaceMesh& surfaces,
                          const BeatParameters& params, const BeatOptions& options,
                          const std::string& source) {
-  const Stopwatch clock;
   if (options.beats < 1) fail_input("--beats must be at least 1");
-  const std::size_t nc = mesh.tets.size();
-  const Eigen::Index nn = mesh.points.cols();
-  const std::vector<double> td = cell_means(mesh, "activation_ms", source);
-  const std::vector<double> tr = cell_means(mesh, "repolarisation_ms", source);
-  for (std::size_t c = 0; c < nc; ++c)
-    if (!(tr[c] >= td[c]))
-      fail_input("{}: cell {} repolarises ({} ms) before it activates ({} ms)", source, c,
-                 tr[c] / units::ms, td[c] / units::ms);
-  BeatResult result;
-  BeatModel model(mesh, surfaces, params, options.model, source, options.reference);
-  const std::vector<Cavity>& cavities = model.cavities;
-  const int nv = model.ventricles();
-  const circulation::VentricleCirculation* circ[2] = {&params.lv, &params.rv};
-  const auto& pp = params.passive;
-  mech::Solid& solid = *model.solid;
-  mech::Mechanics& mech = *model.mechanics;
-  mech::StaticSolver& solver = *model.solver;
-  const mech::Constraints& cons = model.constraints;
-  BcsField bcs(params.active, nc);
-
-  // Preload: the cavities inflated to the atrial pressures at t = 0, muscle relaxed.
-  Points x = model.preload();
-  double P[2], V[2];
-  circulation::VentricleState state[2];
-  for (int v = 0; v < nv; ++v) {
-    P[v] = model.preload_pressure[v];
-    state[v].artery = {params.P_ar0[v], 0, 0};
-    state[v].phase = Phase::iso_contraction;
-  }
-  bcs.relax(solid.fibre_strains(x));
-  result.summary.preload_distance = (x - mesh.points).colwise().norm().maxCoeff();
-  if (options.reference && result.summary.preload_distance > 0.05 * units::mm)
-    spdlog::warn(
-        "the preloaded reference lies up to {:.3f} mm from the image's mesh: it was unloaded "
-        "with other passive parameters or end-diastolic pressures (heart-unload)",
-        result.summary.preload_distance / units::mm);
-  for (int v = 0; v < nv; ++v) {
-    V[v] = cavity_volume(cavities[v], x);
-    spdlog::info(
-        "{} preloaded to {:.3f} kPa: volume {:.2f} mL (image mesh {:.2f} mL{}); P_ar {:.2f} kPa",
-        v == 0 ? "LV" : "RV", P[v] / units::kPa, V[v] / units::mL,
-        cavity_volume(cavities[v], mesh.points) / units::mL,
-        options.reference ? fmt::format(", unloaded reference {:.2f} mL",
-                                        cavity_volume(cavities[v], model.reference()) / units::mL)
-                          : std::string(),
-        params.P_ar0[v] / units::kPa);
-  }
-  solid.set_fibre_stress(&bcs);
-  // Fixed tolerances for the whole run (results must vary smoothly with the parameters): the
-  // forces of 10 kPa on the cavities times 1e-4, or what round-off leaves; volumes to 1e-6.
-  // On the 20k phantom (docs/beat_time.md) these move every observation by less than 1e-5 of
-  // itself against 1e-9 and 1e-10, at 56% of the Newton iterations; 1e-2 moves the peak
-  // pressure by 0.5%.
-  double force_tol = 0, vol_tol = 0;
-  {
-    mech.evaluate(x, 1.0, nullptr, true);
-    double F = 0;
-    for (int v = 0; v < nv; ++v) {
-      F += 10 * units::kPa * mech.matrix().restrict(cavity_volume_gradient(cavities[v], x)).norm();
-      vol_tol = std::max(vol_tol, 1e-6 * V[v]);
-    }
-    const double roundoff = 100 * std::numeric_limits<double>::epsilon() *
-                            mech.matrix().diagonal().cwiseAbs().maxCoeff() *
-                            x.cwiseAbs().maxCoeff();
-    force_tol = std::max(1e-4 * F, roundoff);
-  }
-  result.summary.force_tolerance = force_tol;
-
-  result.curves.set_columns({"t_s", "V_LV_mL", "V_RV_mL", "P_LV_kPa", "P_RV_kPa", "Par_LV_kPa",
-                             "Par_RV_kPa", "Pat_LV_kPa", "Pat_RV_kPa", "q_LV_mL_s", "q_RV_mL_s",
-                             "phase_LV", "phase_RV"});
-  auto fmt_num = [](double v) { return io::format_number(v, 10); };
-  auto add_row = [&](double t, const circulation::Outflow* o) {
-    std::vector<std::string> row = {fmt_num(t)};
-    auto per = [&](auto value) {
-      for (int v = 0; v < 2; ++v) row.push_back(v < nv ? fmt_num(value(v)) : "");
-    };
-    per([&](int v) { return V[v] / units::mL; });
-    per([&](int v) { return P[v] / units::kPa; });
-    per([&](int v) { return (o ? o[v].P_ar : state[v].artery.P) / units::kPa; });
-    per([&](int v) { return (o ? o[v].P_at : P[v]) / units::kPa; });
-    per([&](int v) { return (o ? o[v].q : 0.0) / (units::mL / units::s); });
-    for (int v = 0; v < 2; ++v)
-      row.push_back(v < nv ? std::string(circulation::phase_name(state[v].phase)) : "");
-    result.curves.add_row(row);
-  };
-  add_row(0, nullptr);
-
-  const double period = params.period;
-  const StepControl& sc = params.steps;
-  const long total_ticks = sc.ticks_per_beat * options.beats;
-  const std::vector<double> mass = mech::lumped_mass(model.reference_mesh, pp.density);
-  // The state at t_n and, for BDF2, at t_{n-1} (at rest before the first step).
-  Points v_n = Points::Zero(3, nn), x_prev = x, v_prev = v_n;
-  double V_prev[2] = {V[0], V[1]}, P_prev[2] = {P[0], P[1]}, h_prev = 0;
-  circulation::VentricleState state_prev[2] = {state[0], state[1]};
-  BeatSummary& sum = result.summary;
-  sum.ventricles = nv;
-  // Per beat: EDV (start), ESV, peak pressure, PV area.
-  struct BeatFigures {
-    double EDV[2], ESV[2], work[2];
-    std::vector<double> t, P[2];                 // the pressures of the beat's steps, for its peak
-    double ejection_start[2], ejection_time[2];  // s; the start is < 0 while the valve is shut
-  };
-  std::vector<BeatFigures> beats;
-  std::vector<double> e1d = solid.fibre_strains(x), sigma(nc, 0.0);  // relaxed: no stress
-  double stored = solid.stored_energy(x), boundary = mech.boundary_energy(x);
-  long tick = 0;  // the time, in ticks of the step grid
-  auto start_beat = [&]() {
-    sum.energy = {};
-    BeatFigures b{};
-    for (int v = 0; v < nv; ++v) {
-      b.EDV[v] = b.ESV[v] = V[v], b.work[v] = 0;
-      b.ejection_time[v] = 0;
-      b.ejection_start[v] = state[v].phase == Phase::ejection ? 0 : -1;
-    }
-    b.t.push_back(tick * sc.tick);
-    for (int v = 0; v < nv; ++v) b.P[v].push_back(P[v]);
-    beats.push_back(b);
-  };
-  start_beat();
-  double es_volume = std::numeric_limits<double>::infinity();
-  // The last three accepted times and volumes, for the step's error estimate.
-  double hist_t[3] = {0, 0, 0}, hist_V[2][3] = {{V[0], 0, 0}, {V[1], 0, 0}};
-  int history = 1, level = sc.start_level, step = 0;
-  std::string first_failure;  // of the step being tried, before halvings
-  for (; tick < total_ticks;) {
-    // The step: 2^level ticks, less where the grid position is not a multiple of that.
-    int lv = level;
-    while (lv > 0 && tick % (1L << lv) != 0) --lv;
-    const long end_tick = tick + (1L << lv);
-    const double t0 = tick * sc.tick, t1 = end_tick * sc.tick, dt = t1 - t0;
-    const double t_in_beat = (end_tick % sc.ticks_per_beat) * sc.tick;
-    // One backward Euler step of length w.h from the blended start (heart/beat/time_scheme.h).
-    const StepWeights w = step_weights(params.scheme, dt, h_prev);
-    mech::Inertia inertia{mass, w.start(x, x_prev), w.start(v_n, v_prev), w.h, 0};
-    double V0[2];
-    circulation::VentricleState s0[2];
-    for (int v = 0; v < nv; ++v) {
-      V0[v] = w.start(V[v], V_prev[v]);
-      const circulation::WindkesselState &a = state[v].artery, &b = state_prev[v].artery;
-      s0[v] = {{w.start(a.P, b.P), w.start(a.q, b.q), w.start(a.qdot, b.qdot)}, state[v].phase};
-    }
-    solid.set_viscosity(pp.viscosity, w.h, x, x_prev, w.now, w.before);
-    // The controls over the step (backward Euler: its end value is the step's mean), or over
-    // a step's width centred on t_{n+1} (BDF2 evaluates at t_{n+1}: a mean over the step
-    // would lag the contraction by h/2, a first-order error).
-    if (w.before != 0)
-      bcs.begin_step(t1 - 0.5 * dt, t1 + 0.5 * dt, w, td, tr, period);
-    else
-      bcs.begin_step(t0, t1, w, td, tr, period);
-    mech.set_inertia(&inertia);
-    // The mixed pressures linearised afresh at the step's predictor: the last step's last
-    // tangent was at an iterate within the (loose) tolerance, not at its accepted state, and a
-    // tangent linearised there stalls Newton near the tolerance (the passive filling test).
-    solid.reset_linearisation();
-    // Predictor: constant acceleration and linear pressures from the last two steps (constant
-    // velocity on the first; the state itself if the prediction inverts an element).
-    Points x_next = x + dt * v_n;
-    double P_next[2] = {P[0], P[1]};
-    if (h_prev > 0) {
-      x_next += (0.5 * dt * dt / h_prev) * (v_n - v_prev);
-      for (int v = 0; v < nv; ++v) P_next[v] += (P[v] - P_prev[v]) * dt / h_prev;
-    }
-    if (!std::isfinite(mech.evaluate(x_next, 1.0, nullptr, false))) {
-      x_next = x;
-      std::copy(P, P + 2, P_next);
-    }
-    const Coupled coupled{mech,
-                          solver,
-                          cavities,
-                          circ,
-                          s0,
-                          V0,
-                          t_in_beat,
-                          w.h,
-                          force_tol,
-                          vol_tol,
-                          options.model.newton.max_iterations};
-    mech::NewtonReport report;
-    // A rejected step is tried again at half its length (nothing of it was kept): when Newton
-    // fails, or when the volumes' local error exceeds the tolerance.
-    auto reject = [&](const char* why) {
-      ++sum.rejected_steps;
-      level = lv - 1;
-      spdlog::debug("t = {:.4f} s: step of {:.3f} ms rejected ({}), halved", t1, dt / units::ms,
-                    why);
-    };
-    try {
-      report = coupled.solve(x_next, P_next);
-    } catch (const RuntimeError& e) {
-      mech.set_inertia(nullptr);
-      // The first failure at this time says the most (the full step's inverted elements).
-      if (first_failure.empty())
-        first_failure = fmt::format("the beat stopped at t = {:.4f} s (step {}, {:.3f} ms): {}", t1,
-                                    step + 1, dt / units::ms, e.what());
-      if (lv > 0) {
-        reject(e.what());
-        continue;
-      }
-      if (first_failure.find(e.what()) != std::string::npos) fail_runtime("{}", first_failure);
-      fail_runtime("{}; halved to {:.3f} ms, from t = {:.4f} s: {}", first_failure, dt / units::ms,
-                   t0, e.what());
-    }
-    first_failure.clear();
-    mech.set_inertia(nullptr);
-    sum.step_iterations += report.iterations;
-    sum.stalled_steps += report.stalled;
-    double error = 0;  // the largest local error in units of the tolerance
-    if (sc.adaptive() && history == 3) {
-      for (int v = 0; v < nv; ++v)
-        error = std::max(
-            error, std::abs(bdf2_error(hist_t, hist_V[v], t1, cavity_volume(cavities[v], x_next))) /
-                       (sc.tolerance * beats.front().EDV[v]));
-      if (error > 1 && lv > 0) {
-        reject("volume error");
-        continue;
-      }
-    }
-    ++step;
-    sum.max_final_residual = std::max(sum.max_final_residual, report.residuals.back());
-    // Accept: circulation, active states, velocities.
-    circulation::Outflow out[2];
-    for (int v = 0; v < nv; ++v) {
-      const double Pn = P[v];
-      const Phase before = state[v].phase;
-      const double V1 = cavity_volume(cavities[v], x_next);
-      P_prev[v] = P[v];
-      P[v] = P_next[v];
-      out[v] = circulation::ventricle_outflow(*circ[v], s0[v], P[v], t_in_beat, w.h);
-      state_prev[v] = state[v];
-      state[v] = circulation::ventricle_advance(*circ[v], s0[v], out[v], w.h);
-      if (state[v].phase != before) {
-        // The crossing of the threshold pressure, interpolated in the step.
-        const double threshold = (before == Phase::filling || state[v].phase == Phase::filling)
-                                     ? out[v].P_at
-                                     : out[v].P_open;
-        const double theta =
-            std::clamp((threshold - Pn) / (P[v] - Pn == 0 ? 1 : P[v] - Pn), 0.0, 1.0);
-        const std::string e = fmt::format("{:.5f} {} {}", t0 + theta * dt, v == 0 ? "LV" : "RV",
-                                          circulation::phase_name(state[v].phase));
-        spdlog::info("t = {:.4f} s: {} enters {} at {:.2f} kPa", t0 + theta * dt,
-                     v == 0 ? "LV" : "RV", circulation::phase_name(state[v].phase),
-                     threshold / units::kPa);
-        sum.events.push_back(e);
-        BeatFigures& f = beats.back();
-        const double te = t_in_beat - dt + theta * dt;
-        if (state[v].phase == Phase::ejection) f.ejection_start[v] = te;
-        if (before == Phase::ejection && f.ejection_start[v] >= 0) {
-          f.ejection_time[v] += te - f.ejection_start[v];
-          f.ejection_start[v] = -1;
-        }
-      }
-      BeatFigures& b = beats.back();
-      b.work[v] += 0.5 * (P[v] + Pn) * (V[v] - V1);  // -(integral of P dV) over the loop
-      sum.energy.pressure_work += 0.5 * (P[v] + Pn) * (V1 - V[v]);
-      V_prev[v] = V[v];
-      V[v] = V1;
-      b.ESV[v] = std::min(b.ESV[v], V1);
-      b.P[v].push_back(P[v]);
-    }
-    beats.back().t.push_back(t1);
-    // The energy balance of the step.
-    {
-      const std::vector<double> e1 = solid.fibre_strains(x_next), sigma1 = bcs.stresses(e1);
-      const Points v1 = (x_next - inertia.x_n) / w.h;
-      EnergyBalance& E = sum.energy;
-      for (std::size_t c = 0; c < nc; ++c)
-        E.active_work -= solid.cell_volumes()[c] * 0.5 * (sigma[c] + sigma1[c]) * (e1[c] - e1d[c]);
-      sigma = sigma1;
-      // The step's eta |dE/dt|^2 h, from the solid's over its h_eff.
-      E.viscous_dissipation += solid.viscous_dissipation(x_next) * dt / w.h;
-      const double stored1 = solid.stored_energy(x_next), boundary1 = mech.boundary_energy(x_next);
-      E.stored_change += stored1 - stored;
-      E.boundary_change += boundary1 - boundary;
-      for (Eigen::Index n = 0; n < nn; ++n)
-        E.kinetic_change += 0.5 * mass[n] * (v1.col(n).squaredNorm() - v_n.col(n).squaredNorm());
-      for (std::size_t i = 0; i < cons.springs.damping.size(); ++i)
-        E.boundary_dissipation +=
-            cons.springs.damping[i] * dt * v1.col(cons.springs.nodes[i]).squaredNorm();
-      stored = stored1;
-      boundary = boundary1;
-      bcs.end_step(e1);
-      e1d = e1;
-      v_prev = std::move(v_n);
-      v_n = v1;
-    }
-    x_prev = std::move(x);
-    x = std::move(x_next);
-    // BDF2 keeps its history across valve events: a restart there (a backward Euler step
-    // after each) would hold the volume better in the first isovolumetric steps, but the step
-    // it falls on moves with the parameters, and the observations would jump.
-    h_prev = dt;
-    tick = end_tick;
-    if (history == 3) {
-      for (int k = 0; k < 2; ++k) {
-        hist_t[k] = hist_t[k + 1];
-        for (int v = 0; v < nv; ++v) hist_V[v][k] = hist_V[v][k + 1];
-      }
-      --history;
-    }
-    hist_t[history] = t1;
-    for (int v = 0; v < nv; ++v) hist_V[v][history] = V[v];
-    ++history;
-    if (sc.adaptive()) {
-      // The next step: twice as long when the error allows it (an error of h^3, with a margin),
-      // within the frame's grid.
-      level = lv;
-      if (history == 3 && error * 8 < 0.5) ++level;
-      level = std::clamp(level, 0, sc.max_level);
-    } else {
-      level = sc.max_level;  // back to the fixed step once the grid allows (after halvings)
-    }
-    if (tick > total_ticks - sc.ticks_per_beat && V[0] <= es_volume) {
-      es_volume = V[0];
-      result.x_end_systole = x;
-    }
-    add_row(t1, out);
-    if (options.on_step) options.on_step(step, t1, x);
-    spdlog::debug(
-        "t = {:.4f} s: {} Newton iterations, P_LV {:.3f} kPa, V_LV {:.3f} mL, mean tau_c "
-        "{:.2f} kPa",
-        t1, report.iterations, P[0] / units::kPa, V[0] / units::mL,
-        bcs.mean_tension() / units::kPa);
-    if (tick % sc.ticks_per_beat == 0 && tick < total_ticks) start_beat();
-  }
-  // Summary of the last beat.
-  const BeatFigures& last = beats.back();
-  for (int v = 0; v < nv; ++v) {
-    sum.EDV[v] = last.EDV[v];
-    sum.ESV[v] = last.ESV[v];
-    sum.EF[v] = (last.EDV[v] - last.ESV[v]) / last.EDV[v];
-    sum.peak_P[v] = *std::max_element(last.P[v].begin(), last.P[v].end());
-    sum.stroke_work[v] = last.work[v];
-    sum.power[v] = last.work[v] / period;
-    sum.volume_return[v] = (V[v] - last.EDV[v]) / last.EDV[v];
-    sum.ejection_time[v] = last.ejection_time[v];
-  }
-  if (beats.size() > 1) {
-    const BeatFigures& prev = beats[beats.size() - 2];
-    for (int v = 0; v < nv; ++v)
-      sum.beat_change =
-          std::max({sum.beat_change, std::abs(last.EDV[v] - prev.EDV[v]) / prev.EDV[v],
-                    std::abs(last.ESV[v] - prev.ESV[v]) / prev.ESV[v]});
-  }
-  sum.steps = step;
-  sum.solver = solver.totals();
-  sum.seconds = clock.seconds();
-  result.x = x;
-  return result;
+  BeatRun run(mesh, surfaces, params, options, source);
+  while (!run.done()) run.step();
+  return run.finish();
 }
 
 }  // namespace heart::beat

@@ -43,13 +43,17 @@ const io::ParameterSchema& beat_schema() {
   static const io::ParameterSchema schema({
       {"beat.period", "s", 0.93, 0.2, 5, "heart period"},
       {"beat.frames", "1", 30, 0, 1000,
-       "image frames per beat; dt = period / (4 frames), or period / 120 when 0"},
-      {"beat.steps_per_frame", "1", 4, 1, 100, "time steps per image frame"},
+       "image frames per beat; the step is period / (frames x steps_per_frame), or period / 120 "
+       "when 0"},
+      {"beat.steps_per_frame", "1", 5, 1, 100,
+       "time steps per image frame (BDF2 at 5: every observation within 0.5% of the "
+       "time-converged beat, docs/beat_time.md)"},
       {"beat.order", "1", 2, 1, 2,
        "time scheme: 1 backward Euler, 2 BDF2 (second order; heart/beat/time_scheme.h)"},
       {"beat.step_tolerance", "1", 0, 0, 0.01,
-       "adaptive steps: local error of the cavity volumes per step, relative to EDV (0: fixed "
-       "steps of steps_per_frame)"},
+       "adaptive steps: local error of the cavity volumes per step, relative to EDV, the "
+       "steps between frame / max_steps_per_frame and frame / steps_per_frame (0: fixed steps "
+       "of frame / steps_per_frame)"},
       {"beat.max_steps_per_frame", "1", 16, 1, 256,
        "adaptive steps: the finest subdivision of a frame (a power of two)"},
       {"active.stress_scale", "1", 0.07, 1e-4, 1,
@@ -127,13 +131,19 @@ BeatParameters beat_parameters(const io::Parameters& p) {
     sc.max_level = sc.start_level = kFixedStepHalvings;
     sc.ticks_per_beat = (frames > 0 ? static_cast<long>(frames * per) : 120) << kFixedStepHalvings;
   } else {
+    // Steps between frame / max_steps_per_frame (one tick) and frame / steps_per_frame.
     const double finest = std::round(p.si("beat.max_steps_per_frame"));
     int levels = 0;
     while ((1L << levels) < finest) ++levels;
-    if ((1L << levels) != finest)
-      fail_input("beat.max_steps_per_frame: a power of two expected, not {}", finest);
-    sc.max_level = levels;
-    sc.start_level = std::max(0, levels - 2);
+    // The coarsest step: frame / the largest power of two up to steps_per_frame.
+    int coarse = 0;
+    while ((2L << coarse) <= per) ++coarse;
+    if ((1L << levels) != finest || coarse > levels)
+      fail_input(
+          "adaptive steps (beat.step_tolerance > 0): beat.max_steps_per_frame ({}) must be a "
+          "power of two, at least beat.steps_per_frame ({})",
+          finest, per);
+    sc.max_level = sc.start_level = levels - coarse;
     sc.ticks_per_beat = static_cast<long>(frames > 0 ? frames : 30) << levels;
   }
   sc.tick = b.period / static_cast<double>(sc.ticks_per_beat);
