@@ -15,7 +15,7 @@ printf 'beat: {order: 1, steps_per_frame: 4}\n' > "$work/be.yaml"
 printf 'beat: {order: 2}\n' > "$work/bdf2.yaml"
 printf 'beat: {order: 2, steps_per_frame: 16}\n' > "$work/reference.yaml"
 "$bin/heart-simulate" --print-defaults "$work/defaults.yaml"
-grep -vE '^  (order|step_tolerance|max_steps_per_frame):' "$work/defaults.yaml" > "$work/old.yaml"
+grep -vE '^  (order|steps_per_frame|step_tolerance|max_steps_per_frame):' "$work/defaults.yaml" > "$work/old.yaml"
 printf '%6s %-10s %7s %7s %5s %6s %6s %6s %7s %7s %9s\n' tets scheme wall_s peak_MB steps newton \
   factor cg assem_s solve_s max_err_%
 # observe NAME: the observations and peak pressures of $work/NAME.csv, one value per line.

@@ -47,8 +47,7 @@ class BcsField final : public mech::FibreStress {
       u_[c] = mech::bcs_control(p_, ta, tb, td[c], tr[c], period);
       const mech::BcsState &a = state_[c], &b = prev_[c];
       // The stiffness k_c >= 0 decays at up to k_RS: BDF2's extrapolated start of a fast
-      // decay can fall below zero, and a negative active stiffness makes the tangent
-      // indefinite. Clipped at zero (backward Euler from zero there).
+      // decay can fall below zero, which no stiffness may; clipped there.
       start_[c] = {w.start(a.e_c, b.e_c), w.start(a.tau_c, b.tau_c),
                    std::max(0.0, w.start(a.k_c, b.k_c))};
     }

@@ -2,12 +2,13 @@
 // The heart beat: the BCS electromechanical model of the paper (section 2.2) on a tagged
 // tetrahedral mesh, coupled to one circulation per ventricle.
 //
-// Unknowns per time step: the nodal positions at the end of the step (backward Euler with a
-// lumped mass and the matrix viscosity). The cavity pressures are not extra unknowns: over a
-// step, eq. 4 with the Windkessel makes each ventricle's pressure a monotone function of its
-// end-of-step volume, P = pi(V(x)) (heart/circulation/ventricle_flow.h), so the volume is exact
-// at the end of the step and cannot drift. The coupled problem keeps a potential (apart from
-// the active stress) and one Newton iteration solves
+// Unknowns per time step: the nodal positions at the end of the step (BDF2 or backward
+// Euler, heart/beat/time_scheme.h, with a lumped mass and the matrix viscosity). The cavity
+// pressures are not extra unknowns: over a step, eq. 4 with the Windkessel makes each
+// ventricle's pressure a monotone function of its end-of-step volume, P = pi(V(x))
+// (heart/circulation/ventricle_flow.h), so the volume is exact at the end of the step and cannot
+// drift. The coupled problem keeps a potential (apart from the active stress) and one Newton
+// iteration solves
 //   (K + sum_c w_c G_c G_c') dx = -R,   w_c = -dpi/dV,
 // by one Cholesky factorisation of K and two extra solves (Woodbury): the same algebra as the
 // paper's Algorithm 1 with B = G K^-1 G' (the full LV-RV 2 x 2 block), but inside Newton, so
@@ -55,7 +56,7 @@ struct BeatOptions {
 // active fibre stress on the tissue (trapezoidal sums of P dV and -V_e sigma de_1D) against the
 // change of the stored elastic, kinetic and boundary (springs, pericardium) energies and the
 // dissipation of the matrix viscosity and of the base dashpots. The exact solution closes it;
-// backward Euler leaves an imbalance of first order in dt (its own numerical dissipation).
+// the schemes leave an imbalance that vanishes with dt (their own numerical dissipation).
 struct EnergyBalance {
   double pressure_work = 0, active_work = 0;
   double stored_change = 0, kinetic_change = 0, boundary_change = 0;
