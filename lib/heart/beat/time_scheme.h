@@ -15,7 +15,8 @@
 //
 // Steps: a fixed step, or steps chosen by a local error estimate (StepControl) on a dyadic
 // grid inside each image frame, so that every frame time is a step time (the observations
-// sample the curve there, no interpolation) and a step is a whole frame at most.
+// sample the curve there, no interpolation), between frame / max_steps_per_frame and
+// frame / steps_per_frame (heart/beat/beat_parameters.cpp).
 namespace heart::beat {
 
 enum class TimeScheme { backward_euler = 1, bdf2 = 2 };
@@ -34,7 +35,7 @@ struct StepWeights {
 struct StepControl {
   double tick = 0;          // s, the finest step
   long ticks_per_beat = 0;  // a multiple of 2^max_level
-  int max_level = 0;        // a step is 2^level ticks: at most one frame (adaptive), the fixed step
+  int max_level = 0;        // a step is 2^level ticks, at most 2^max_level (the fixed step)
   int start_level = 0;      // the first step's
   // Local error of the cavity volumes per step, relative to the end-diastolic volume (the
   // BDF2 estimate against a quadratic extrapolation); 0: every step 2^start_level ticks.
