@@ -52,17 +52,15 @@ class BcsField final : public mech::FibreStress {
                    std::max(0.0, w.start(a.k_c, b.k_c))};
     }
   }
-  void end_step(const std::vector<double>& e1d) {
-    for (std::size_t c = 0; c < state_.size(); ++c) {
-      prev_[c] = state_[c];
-      state_[c] = mech::bcs_step(p_, start_[c], u_[c], dt_, e1d[c]).state;
-    }
-  }
-  // The end-of-step fibre stress per cell at the fibre strains e1 (before end_step).
-  std::vector<double> stresses(const std::vector<double>& e1) const {
+  // Keeps the step's end states at the fibre strains e1d; returns the fibre stress per cell.
+  std::vector<double> end_step(const std::vector<double>& e1d) {
     std::vector<double> sigma(state_.size());
-    for (std::size_t c = 0; c < state_.size(); ++c)
-      sigma[c] = mech::bcs_step(p_, start_[c], u_[c], dt_, e1[c]).sigma;
+    for (std::size_t c = 0; c < state_.size(); ++c) {
+      const mech::BcsResult r = mech::bcs_step(p_, start_[c], u_[c], dt_, e1d[c]);
+      prev_[c] = state_[c];
+      state_[c] = r.state;
+      sigma[c] = r.sigma;
+    }
     return sigma;
   }
   void relax(const std::vector<double>& e1d) {
@@ -292,7 +290,8 @@ class BeatRun {
     Points x;
     double P[2] = {0, 0};
     mech::NewtonReport report;
-    double error = 0;  // the largest local error in units of the tolerance (adaptive steps)
+    double V1[2] = {0, 0};  // the solved cavity volumes
+    double error = 0;       // the largest local error in units of the tolerance (adaptive steps)
   };
   // Per beat: EDV (start), ESV, peak pressure, PV area, ejection time.
   struct BeatFigures {
@@ -534,10 +533,10 @@ bool BeatRun::solve(Trial& s) {
   mech.set_inertia(nullptr);
   sum_.step_iterations += s.report.iterations;
   sum_.stalled_steps += s.report.stalled;
+  for (int v = 0; v < nv_; ++v) s.V1[v] = cavity_volume(cavities_[v], s.x);
   if (sc_.adaptive() && history_ == 3) {
     for (int v = 0; v < nv_; ++v)
-      s.error = std::max(s.error, std::abs(bdf2_error(hist_t_, hist_V_[v], s.t1,
-                                                      cavity_volume(cavities_[v], s.x))) /
+      s.error = std::max(s.error, std::abs(bdf2_error(hist_t_, hist_V_[v], s.t1, s.V1[v])) /
                                       (sc_.tolerance * beats_.front().EDV[v]));
     if (s.error > 1 && s.level > 0) {
       reject(s, "volume error");
@@ -556,7 +555,7 @@ void BeatRun::accept(Trial& s) {
   for (int v = 0; v < nv_; ++v) {
     const double Pn = P_[v];
     const Phase before = state_[v].phase;
-    const double V1 = cavity_volume(cavities_[v], s.x);
+    const double V1 = s.V1[v];
     P_prev_[v] = P_[v];
     P_[v] = s.P[v];
     out[v] = circulation::ventricle_outflow(*circ_[v], s.s0[v], P_[v], s.t_in_beat, s.w.h);
@@ -622,7 +621,7 @@ void BeatRun::accept(Trial& s) {
 
 void BeatRun::keep_energy(const Trial& s) {
   const mech::Solid& solid = *model_.solid;
-  const std::vector<double> e1 = solid.fibre_strains(s.x), sigma1 = bcs_.stresses(e1);
+  const std::vector<double> e1 = solid.fibre_strains(s.x), sigma1 = bcs_.end_step(e1);
   const Points v1 = (s.x - s.inertia.x_n) / s.w.h;
   EnergyBalance& E = sum_.energy;
   for (std::size_t c = 0; c < e1.size(); ++c)
@@ -641,7 +640,6 @@ void BeatRun::keep_energy(const Trial& s) {
     E.boundary_dissipation += springs.damping[i] * s.dt * v1.col(springs.nodes[i]).squaredNorm();
   stored_ = stored1;
   boundary_ = boundary1;
-  bcs_.end_step(e1);
   e1d_ = e1;
   v_prev_ = std::move(v_n_);
   v_n_ = v1;
