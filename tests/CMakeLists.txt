@@ -20,7 +20,7 @@ heart_test(test_io io/test_csv.cpp io/test_parameters.cpp io/test_vtk_files.cpp
            io/test_image_files.cpp)
 heart_test(test_image image/test_displacement_field.cpp image/test_distance_transform.cpp)
 heart_test(test_mesh mesh/test_cavity.cpp mesh/test_surface_repair.cpp mesh/test_ellipsoid_shell.cpp
-           mesh/test_tet_mesh_ops.cpp)
+           mesh/test_tet_mesh_ops.cpp mesh/test_chord_correction.cpp)
 heart_test(test_observe observe/test_curve.cpp observe/test_observations.cpp)
 heart_test(test_linalg linalg/test_sparse_cholesky.cpp linalg/test_supernodal_ldl.cpp)
 heart_test(test_phantom phantom/test_phantom.cpp)

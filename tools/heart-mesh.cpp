@@ -19,7 +19,9 @@ int main(int argc, char** argv) {
       "holes are filled, a pool touching the outside anywhere but its valve openings (the two\n"
       "largest basal contacts) is sealed, walls one voxel thin are thickened to two, and with\n"
       "--rv-wall an RV free wall is grown (all reported). Sizes are bounded by the local wall\n"
-      "thickness. Writes mesh.vtu (cell region), surfaces.vtp (cell tag: 1 LV endocardium, 2 RV\n"
+      "thickness; the boundary nodes are then moved off the facets' chords (--on-surface not\n"
+      "to), and a mesh that perforated a thin wall is made again finer around the hole.\n"
+      "Writes mesh.vtu (cell region), surfaces.vtp (cell tag: 1 LV endocardium, 2 RV\n"
       "endocardium, 3 epicardium, 4 base/other; point mesh_point_id, valve) and rings.vtp (one\n"
       "closed polyline per valve: cell valve 1 mitral, 2 aortic, 3 tricuspid, 4 pulmonary). In\n"
       "each ventricle the larger opening is the inflow valve unless --landmarks says otherwise;\n"
@@ -72,6 +74,10 @@ int main(int argc, char** argv) {
   app.add_option("--rv-wall", rv_wall_mm,
                  "Synthesise an RV free wall this thick (mm) around the RV pool where it meets "
                  "the background, for label maps without RV myocardium (ACDC, M&Ms)");
+  bool on_surface = false;
+  app.add_flag("--on-surface", on_surface,
+               "Keep the boundary nodes on the label surface (by default they are moved off "
+               "the facets' chords, so that coarse facets keep the cavities' volumes)");
   bool keep_slices = false;
   app.add_flag("--keep-slices", keep_slices,
                "Do not realign a stack's slices on the LV pool's centroids before resampling");
@@ -108,6 +114,7 @@ int main(int argc, char** argv) {
     c.manifold = !non_manifold;
     c.thin_wall_sizing = !uniform_sizes;
     o.align_slices = !keep_slices;
+    o.correct_chords = !on_surface;
     if (!(rv_wall_mm >= 0 && rv_wall_mm <= 10))
       fail_input("--rv-wall {}: expected 0 to 10 mm", rv_wall_mm);
     o.rv_wall = rv_wall_mm * units::mm;

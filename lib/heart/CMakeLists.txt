@@ -44,6 +44,7 @@ add_library(heart STATIC
   mech/mechanics.cpp
   mech/unloading.cpp
   mesh/cavity.cpp
+  mesh/chord_correction.cpp
   mesh/quadratic_mesh.cpp
   mesh/heart_mesher.cpp
   mesh/heart_surfaces.cpp

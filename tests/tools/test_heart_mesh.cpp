@@ -301,8 +301,8 @@ class SegmentationLike : public ::testing::Test {
 fs::path* SegmentationLike::dir_ = nullptr;
 
 TEST_F(SegmentationLike, FourRingsClosedWallsAndVolumesAtEveryTarget) {
-  // Measured (1.5 mm voxels): 10k is held at about 14k cells by the thin wall (LV -4.9%),
-  // 20k, 40k, 80k within 1.5%.
+  // Measured (1.5 mm voxels): 10k is held at about 14k cells by the thin wall (LV -1.6%; -5.1%
+  // with the nodes on the chords, --on-surface), 20k, 40k, 80k within 0.7%.
   for (int target : {10000, 20000, 40000, 80000}) {
     SCOPED_TRACE(target);
     const Result m = mesh("seg", fmt::format("--target-cells {}", target));
@@ -314,9 +314,9 @@ TEST_F(SegmentationLike, FourRingsClosedWallsAndVolumesAtEveryTarget) {
     EXPECT_EQ(m.q.at("RV_perforations"), 0);
     EXPECT_GT(m.q.at("min_dihedral_deg"), 5);
     EXPECT_EQ(m.q.at("inverted"), 0);
-    const double tol = target == 10000 ? 0.06 : 0.03;
-    EXPECT_NEAR(m.q.at("LV_cavity_mesh_mL") / exact("seg", "LV_cavity_mL"), 1, tol);
-    EXPECT_NEAR(m.q.at("RV_cavity_mesh_mL") / exact("seg", "RV_cavity_mL"), 1, tol);
+    EXPECT_NEAR(m.q.at("LV_cavity_mesh_mL") / exact("seg", "LV_cavity_mL"), 1, 0.03);
+    EXPECT_NEAR(m.q.at("RV_cavity_mesh_mL") / exact("seg", "RV_cavity_mL"), 1, 0.03);
+    EXPECT_GT(m.q.at("chord_nodes_moved"), 1000);
     const double n = m.q.at("tetrahedra");
     if (m.q.at("target_held_by_thin_walls") == 1) {
       EXPECT_LT(n, 1.6 * target);
@@ -380,15 +380,19 @@ TEST_F(SegmentationLike, RvFreeWallSynthesisedWhenTheLabelsHaveNone) {
 
 TEST_F(SegmentationLike, ShortAxisStackOfMisalignedEightMillimetreSlices) {
   // 1.5 x 1.5 x 8 mm, slices shifted by up to 2 mm: realigned, interpolated by shape. Measured
-  // at 20k and 40k: LV -1.7/-1.1%... against the exact heart (the stack's own labels lose
-  // about 2%); 10k is held at 12.8k cells with LV -7%, and 80k perforates the RV wall
-  // (6.6 mm^2): docs/meshing.md.
-  for (int target : {20000, 40000}) {
+  // against the exact heart (the stack's own labels lose about 2%): LV -3.6, -2.5, -2.4, -2.3%
+  // at 10k (held at 12.8k cells), 20k, 40k, 80k; RV about -2%. At 80k the first mesh
+  // perforates the RV free wall (6.6 mm^2) and is meshed again finer there (docs/meshing.md).
+  for (int target : {10000, 20000, 40000, 80000}) {
     SCOPED_TRACE(target);
     const Result m = mesh("stack", fmt::format("--target-cells {}", target));
     if (m.q.empty()) continue;
     expect_four_rings(m.dir);
     EXPECT_GT(m.q.at("slice_shift_max_mm"), 1.0);
+    if (target == 80000) {
+      EXPECT_GE(m.q.at("wall_repairs"), 1);
+      EXPECT_NE(m.log.find("a thin wall was perforated at"), std::string::npos) << m.log;
+    }
     EXPECT_EQ(m.q.at("LV_perforations") + m.q.at("RV_perforations"), 0);
     EXPECT_GT(m.q.at("min_dihedral_deg"), 5);
     EXPECT_NEAR(m.q.at("LV_cavity_mesh_mL") / exact("stack", "LV_cavity_mL"), 1, 0.05);

@@ -132,8 +132,45 @@ HeartMesh mesh_heart(Image image, const HeartMeshOptions& o, const std::string& 
   } else {
     out.labelled = mesh_labelled_image(image, o.labels.myocardium, out.criteria);
   }
-  out.surfaces = tag_heart_surfaces(out.labelled, o.labels, out.preprocess.has_lv,
-                                    out.preprocess.has_rv, o.landmarks, source);
+  // A thin wall the mesh perforated (the labels' walls are closed: step 4 of the clean-up) is
+  // meshed again with its sizes halved around each hole, up to kRepairs times; perforations
+  // still left under 2% of the ventricle's largest opening are closed by the cavity's fan and
+  // reported, larger ones refuse the mesh as before.
+  constexpr int kRepairs = 3;
+  for (int repair = 0;; ++repair) {
+    if (o.correct_chords)
+      out.chords =
+          correct_chords(out.labelled.mesh, out.labelled.boundary, out.labelled.label_across);
+    std::vector<Eigen::Vector3d> holes;
+    try {
+      out.surfaces = tag_heart_surfaces(out.labelled, o.labels, out.preprocess.has_lv,
+                                        out.preprocess.has_rv, o.landmarks, source);
+      for (const auto* r : {&out.surfaces.lv_openings, &out.surfaces.rv_openings})
+        holes.insert(holes.end(), r->perforation_centres.begin(), r->perforation_centres.end());
+    } catch (const PerforatedWall& e) {
+      if (repair == kRepairs)
+        fail_input("{} (meshed again {} times with sizes halved around the holes)", e.what(),
+                   kRepairs);
+      holes = e.centres;
+    }
+    if (holes.empty() || repair == kRepairs) break;
+    const double radius = std::max(8 * units::mm, 3 * out.criteria.cell_size);
+    for (const auto& c : holes) {
+      out.criteria.finer.push_back({c, radius});
+      spdlog::info(
+          "a thin wall was perforated at ({:.1f}, {:.1f}, {:.1f}) mm: meshed again with sizes "
+          "halved within {:.1f} mm of it",
+          c.x() / units::mm, c.y() / units::mm, c.z() / units::mm, radius / units::mm);
+    }
+    out.labelled = mesh_labelled_image(image, o.labels.myocardium, out.criteria);
+    ++out.meshing_runs;
+    ++out.wall_repairs;
+  }
+  if (o.correct_chords)
+    spdlog::debug(
+        "chords: {} boundary nodes moved, by {:.3f} mm on average, {:.3f} at most; {} stay",
+        out.chords.moved, out.chords.mean_offset / units::mm, out.chords.max_offset / units::mm,
+        out.chords.pinned);
   out.quality = mesh_quality(out.labelled.mesh);
   const Points& x = out.labelled.mesh.points;
   out.mesh_lv = cavity_of(x, out.surfaces.by_tag[1]);
@@ -175,7 +212,11 @@ io::Table quality_table(const HeartMesh& m) {
       {"slivers_below_10deg", double(q.slivers)},
       {"inverted", double(q.inverted)},
       {"cell_size_mm", m.criteria.cell_size / mm},
+      {"chord_nodes_moved", double(m.chords.moved)},
+      {"chord_offset_mean_mm", m.chords.mean_offset / mm},
+      {"chord_offset_max_mm", m.chords.max_offset / mm},
       {"meshing_runs", double(m.meshing_runs)},
+      {"wall_repairs", double(m.wall_repairs)},
       {"target_held_by_thin_walls", double(m.thin_wall_floor)},
       {"rings", double(m.surfaces.rings.size())},
       {"LV_openings_split", double(m.surfaces.lv_openings.split)},

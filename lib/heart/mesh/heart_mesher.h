@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "heart/io/csv.h"
+#include "heart/mesh/chord_correction.h"
 #include "heart/mesh/heart_surfaces.h"
 #include "heart/mesh/image_mesher.h"
 #include "heart/mesh/label_preprocess.h"
@@ -22,6 +23,7 @@ struct HeartMeshOptions {
   double rv_wall = 0;  // m; > 0: synthesise an RV free wall this thick         // of a stack
                        // (anisotropic voxels), before its resampling
   std::vector<ValveLandmark> landmarks;
+  bool correct_chords = true;  // boundary nodes moved off the facets' chords
 };
 
 struct HeartMesh {
@@ -32,6 +34,8 @@ struct HeartMesh {
   MeshQuality quality;
   MeshingCriteria criteria;  // as used
   int meshing_runs = 1;
+  int wall_repairs = 0;  // meshed again finer around perforations
+  ChordCorrection chords;
   bool thin_wall_floor = false;  // the target was below what the thin walls need
   double label_lv = 0, label_rv = 0, mesh_lv = 0, mesh_rv = 0;  // cavity volumes, m^3
   double slice_shift_max = 0;  // m, the largest correction of a stack's slices

@@ -187,14 +187,6 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
       break;
     }
   }
-  // Perforations: openings under 2% of the largest, where the meshed wall did not close
-  // (the labels' own leaks were sealed before meshing). The cavity's closing fans cover
-  // them; they are reported, and larger ones refused below.
-  while (out.size() > 1 && out.back().area < 0.02 * out.front().area) {
-    ++report.perforations;
-    report.perforation_area += out.back().area;
-    out.pop_back();
-  }
   auto areas = [&] {
     std::string a;
     for (const auto& v : out) a += fmt::format(" {:.1f}", v.area / (units::mm * units::mm));
@@ -204,11 +196,30 @@ std::vector<ValveRing> rings_of(const Points& x, const std::vector<Triangle>& fa
     spdlog::debug("{} opening: {:.1f} mm^2 at ({:.1f}, {:.1f}, {:.1f}) mm", name,
                   v.area / (units::mm * units::mm), v.centre.x() / units::mm,
                   v.centre.y() / units::mm, v.centre.z() / units::mm);
-  if (out.size() > 2)
-    fail_input(
-        "{}: the {} endocardium has {} openings (areas{} mm^2), expected the two valves; "
-        "a thin wall may be perforated: seal it in the label map",
-        source, name, out.size(), areas());
+  // Openings under 5% of the largest are no valve (the smallest, the aortic, is about half
+  // the mitral) but perforations, where the meshed wall did not close (the labels' own leaks
+  // were sealed before meshing). Under 2% the cavity's closing fan covers them (reported);
+  // larger ones, or more than two valve-sized openings, refuse the mesh.
+  const std::string all_areas = areas();
+  const std::size_t openings = out.size();
+  std::vector<Eigen::Vector3d> holes;
+  while (out.size() > 1 && out.back().area < 0.05 * out.front().area) {
+    if (out.back().area < 0.02 * out.front().area) {
+      ++report.perforations;
+      report.perforation_area += out.back().area;
+      report.perforation_centres.push_back(out.back().centre);
+    } else {
+      holes.push_back(out.back().centre);
+    }
+    out.pop_back();
+  }
+  for (std::size_t i = 2; i < out.size(); ++i) holes.push_back(out[i].centre);
+  if (!holes.empty())
+    throw PerforatedWall(
+        fmt::format("{}: the {} endocardium has {} openings (areas{} mm^2), expected the two "
+                    "valves; a thin wall may be perforated: seal it in the label map",
+                    source, name, openings, all_areas),
+        std::move(holes));
   std::vector<const ValveLandmark*> marks;
   for (const auto& l : landmarks)
     if (l.valve == inflow || l.valve == outflow) marks.push_back(&l);

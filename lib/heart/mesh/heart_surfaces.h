@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "heart/core/error.h"
 #include "heart/mesh/image_mesher.h"
 
 namespace heart {
@@ -43,12 +44,23 @@ struct ValveRing {
 };
 
 // How a ventricle's openings were read: one opening holding both valves split in two, and
-// perforations (openings under 2% of the largest) left to the cavity's closing fan.
+// perforations (openings under 2% of the largest) left to the cavity's closing fan; openings
+// of 2-5% of the largest, or a third one of any size, throw PerforatedWall.
 struct OpeningReport {
   bool split = false, split_by_landmarks = false;
   double split_chord = 0, split_width = 0;  // m: the cut, and the opening's widest extent
   int perforations = 0;
   double perforation_area = 0;  // m^2
+  std::vector<Eigen::Vector3d> perforation_centres;
+};
+
+// More openings than the valves: the extra ones (the smallest) at `centres`, a thin wall the
+// mesh did not close. An InputError: uncaught, it says so and which landmarks would help.
+class PerforatedWall : public InputError {
+ public:
+  PerforatedWall(const std::string& what, std::vector<Eigen::Vector3d> centres)
+      : InputError(what), centres(std::move(centres)) {}
+  std::vector<Eigen::Vector3d> centres;
 };
 
 struct HeartSurfaces {

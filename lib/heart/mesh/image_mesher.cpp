@@ -73,21 +73,26 @@ void number_for_locality(std::vector<Eigen::Vector3d>& pts, std::vector<Tetrahed
 }
 
 // A size (in CGAL's mm) that is `uniform` but no more than `per_thickness` times the wall's
-// local thickness at the point (nearest voxel), and never below `floor`.
+// local thickness at the point (nearest voxel), and never below `floor`; half that within any
+// of the balls `finer` (centre and radius in CGAL's frame, mm).
 struct WallSizing {
   const std::vector<float>* thickness;  // m per voxel; empty: uniform
   std::array<int, 3> n;
   Eigen::Vector3d spacing_mm;
   double uniform, floor, per_thickness;
+  const std::vector<Eigen::Vector4d>* finer;
   double operator()(const K::Point_3& p, int, const Domain::Index&) const {
-    if (thickness->empty()) return uniform;
+    double scale = 1;
+    for (const auto& b : *finer)
+      if ((Eigen::Vector3d(p.x(), p.y(), p.z()) - b.head<3>()).norm() < b[3]) scale = 0.5;
+    if (thickness->empty()) return scale * uniform;
     int idx[3];
     for (int a = 0; a < 3; ++a)
       idx[a] = std::clamp(static_cast<int>(std::lround(p[a] / spacing_mm[a])), 0, n[a] - 1);
     const float t =
         (*thickness)[(static_cast<std::size_t>(idx[2]) * n[1] + idx[1]) * n[0] + idx[0]];
-    if (!std::isfinite(t)) return uniform;
-    return std::clamp(per_thickness * t / units::mm, floor, uniform);
+    if (!std::isfinite(t)) return scale * uniform;
+    return scale * std::clamp(per_thickness * t / units::mm, floor, uniform);
   }
 };
 
@@ -183,16 +188,23 @@ LabelledMesh mesh_labelled_image(const Image& img, int myo, const MeshingCriteri
   }
   const std::vector<float> no_sizing;
   const std::vector<float>* sizing = c.thin_wall_sizing ? &thickness : &no_sizing;
-  const WallSizing facet_size{sizing,           img.size, img.spacing / mm, c.facet_size / mm,
-                              0.5 * h_min / mm, 1.0};
+  std::vector<Eigen::Vector4d> finer;  // in CGAL's frame
+  for (const auto& b : c.finer) {
+    Eigen::Vector4d g;
+    g << D.transpose() * (b.centre - img.origin) / mm, b.radius / mm;
+    finer.push_back(g);
+  }
+  const WallSizing facet_size{
+      sizing, img.size, img.spacing / mm, c.facet_size / mm, 0.5 * h_min / mm, 1.0, &finer};
   const WallSizing facet_distance{sizing,
                                   img.size,
                                   img.spacing / mm,
                                   c.facet_distance / mm,
                                   0.05 * h_min / mm,
-                                  c.facet_distance / c.facet_size};
-  const WallSizing cell_size{sizing,           img.size,         img.spacing / mm,
-                             c.cell_size / mm, 0.5 * h_min / mm, 1.0};
+                                  c.facet_distance / c.facet_size,
+                                  &finer};
+  const WallSizing cell_size{sizing, img.size, img.spacing / mm, c.cell_size / mm, 0.5 * h_min / mm,
+                             1.0,    &finer};
   Criteria criteria(p::facet_angle = c.facet_angle_deg, p::facet_size = facet_size,
                     p::facet_distance = facet_distance,
                     p::cell_radius_edge_ratio = c.cell_radius_edge_ratio, p::cell_size = cell_size);

@@ -20,16 +20,23 @@ struct MeshingCriteria {
   bool manifold = true;  // refine until the myocardium's boundary is a manifold
   // Facet and cell sizes bounded by the local wall thickness (so thin walls stay closed).
   bool thin_wall_sizing = true;
+  // Balls (physical centre, m, and radius) where every size is halved: where an earlier mesh
+  // perforated a thin wall.
+  struct Ball {
+    Eigen::Vector3d centre;
+    double radius;
+  };
+  std::vector<Ball> finer;
   // m, Gaussian standard deviation on the myocardium's signed distance (clipped so that no
   // voxel changes side); negative: automatic, half the largest voxel spacing.
   double smoothing = -1;
 };
 
 struct LabelledMesh {
-  TetMesh mesh;                        // myocardium only; cell array region (the label)
-  std::vector<Triangle> boundary;      // faces of the myocardium, normals outward
-  std::vector<int> label_across;       // label on the other side of each face (0 outside)
-  std::size_t pinch_tets_removed = 0;  // where two parts touched along an edge only
+  TetMesh mesh;                         // myocardium only; cell array region (the label)
+  std::vector<Triangle> boundary;       // faces of the myocardium, normals outward
+  std::vector<int> label_across;        // label on the other side of each face (0 outside)
+  std::size_t pinch_tets_removed = 0;   // where two parts touched along an edge only
   std::size_t island_tets_removed = 0;  // in pieces face-disconnected from the largest
 };
 
