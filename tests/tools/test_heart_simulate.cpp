@@ -300,8 +300,8 @@ void expect_physiological(const fs::path& d, double rv_kpa_min, double power_min
 TEST(HeartSimulate, PhantomBeatIsPhysiological) {
   // The sample patient's pipeline on the phantom at about 20k tetrahedra, one default beat:
   // DESIGN.md's physiology, all four phases in order in both ventricles, an ejection of
-  // 250-350 ms at a peak flow of 300-700 mL/s at 30 frames. Measured (BDF2): LV EF 55.7%,
-  // peak 16.07 kPa, ejection 257 ms, 696 mL/s; RV EF 48.7%, 4.43 kPa, ejection 260 ms.
+  // 250-350 ms at a peak flow of 300-700 mL/s at 30 frames. Measured (BDF2, LV Z_c 5): LV EF
+  // 55.8%, peak 17.02 kPa, ejection 259 ms, 683 mL/s; RV EF 48.7%, 4.45 kPa, ejection 260 ms.
   const fs::path d = test::temp_dir();
   run_sample_beat(d, "");
   if (HasFatalFailure()) return;
@@ -323,13 +323,12 @@ TEST(HeartSimulate, PhantomBeatIsPhysiological) {
 TEST(HeartSimulate, SegmentationLikeAnatomyBeats) {
   // The whole chain on what a real label map looks like (issue 22): open base with touching
   // mitral and aortic openings, a 2.5 mm RV free wall at 1.5 mm voxels. Measured (default
-  // parameters, tuned on the phantom): LV EF 53.7%, 14.98 kPa, ejection 262 ms, 591 mL/s;
-  // RV EF 48.4%, 2.99 kPa; stroke volumes 67.9 and 75.3 mL; LV power 0.97 W. The smaller LV
-  // and thinner RV wall leave the RV's peak pressure and the LV's power at DESIGN.md's
-  // floors and the RV's stroke volume 11% above the LV's: those three bounds are widened by
-  // that much, the others are DESIGN.md's.
+  // parameters, tuned on the phantom; BDF2, the mesh's nodes off its chords): LV EF 54.1%,
+  // 16.23 kPa, ejection 257 ms, 612 mL/s; RV EF 46.5%, 3.99 kPa, ejection 271 ms; stroke
+  // volumes 69.0 and 72.3 mL; LV power 1.07 W: DESIGN.md's bounds, none widened (the
+  // backward Euler beat at the old defaults needed three widened).
   const fs::path d = test::temp_dir();
   run_sample_beat(d, "--segmentation --voxel 1.5");
   if (HasFatalFailure()) return;
-  expect_physiological(d, 2.8, 0.8, 0.15);
+  expect_physiological(d, 3.0, 1.0, 0.10);
 }

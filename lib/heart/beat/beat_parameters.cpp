@@ -26,8 +26,11 @@ namespace heart::beat {
 //    with the LV's Z_c 3.5 (was 3), set again when the beat became time-converged (BDF2,
 //    docs/beat_time.md): backward Euler at 4 steps per frame had lengthened the RV's
 //    ejection by 35 ms, and at the converged limit it was 234 ms with R_p 10 and Z_c 1,
-//    below DESIGN.md's 250 ms; now LV EF 55.7%, 16.1 kPa, ejection 257 ms, 696 mL/s at 30
-//    frames, RV EF 48.7%, 4.4 kPa, ejection 260 ms on the 20k phantom;
+//    below DESIGN.md's 250 ms; then LV EF 55.7%, 16.1 kPa, ejection 257 ms, 696 mL/s at 30
+//    frames, RV EF 48.7%, 4.4 kPa, ejection 260 ms on the 20k phantom. The LV's Z_c 5 since
+//    the mesh's nodes came off the chords (its cavity 0.6% larger): at 3.5 the peak flow was
+//    699.9 mL/s, at the 700 of DESIGN.md; at 5 LV EF 55.8%, 17.0 kPa, ejection 259 ms,
+//    683 mL/s, RV unchanged (0.038 mmHg s/mL, in the physiological 0.03-0.1);
 //  - atrial and arterial pressures: Schaeffler and Schmidt 1999 ranges (LA 6-8 mmHg with a
 //    kick to about 12 mmHg, RA 2-5 mmHg, aortic diastolic 80 mmHg, pulmonary 10 mmHg);
 //  - valve conductances: near-ideal valves (1 L/s per kPa), K_iso four orders smaller so that
@@ -92,7 +95,7 @@ const io::ParameterSchema& beat_schema() {
       {"atrium.width", "1", 0.015, 1e-4, 0.2, "atrial sigmoid width, fraction of the period"},
       {"lv.R_p", "MPa.m^-3.s", 70, 1, 1e4, "LV Windkessel peripheral resistance", 30, 300},
       {"lv.tau", "s", 1.0, 0.01, 100, "LV Windkessel characteristic time R_p C", 0.4, 2},
-      {"lv.Z_c", "MPa.m^-3.s", 3.5, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
+      {"lv.Z_c", "MPa.m^-3.s", 5, 0, 1e3, "LV Windkessel characteristic impedance", 1, 10},
       {"lv.L", "kPa.s^2.m^-3", 10, 0, 1e6, "LV Windkessel inertance", 1, 100},
       {"lv.P_ve", "kPa", 6.5, 0, 20, "LV Windkessel asymptotic (venous) pressure"},
       {"lv.P_ar0", "kPa", 10.5, 0, 30, "initial aortic pressure"},
