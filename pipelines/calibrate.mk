@@ -19,6 +19,7 @@
 #   options)
 #   COARSE_CELLS      multi-fidelity: the sigma points run on a mesh of this many tetrahedra made
 #                     from the same labels; the verification on the patient's mesh
+#   SIGMA_THREADS     threads of each coarse sigma-point run (1; empty: the machine's)
 CALIBRATE_PARAMS ?= active.sigma0,active.mu,passive.K,lv.R_p
 OBSERVE ?= LV.V_min,LV.q_max,LV.q_min
 UT_ITERATIONS ?= 3
@@ -28,6 +29,7 @@ UT_ALPHA ?= 0.1
 UT_NOISE ?= 0.1
 UT_ARGS ?=
 COARSE_CELLS ?=
+SIGMA_THREADS ?= 1
 CAL := $(P)/calibration
 OBSERVED := $(VOLUMES)
 MODEL := $(P)/ep/activated.vtu
@@ -85,7 +87,7 @@ $(foreach k,$(shell seq 2 $(UT_ITERATIONS)),$(eval $(call ut_iteration,$(k),$(sh
 
 # runs/NNN/params.yaml come with design.csv.
 $(CAL)/ut%/status: $(CAL)/ut%/params.yaml $(SIGMA_MESH) $(SIGMA_SURFACES) $(call unloaded_of,$(SIGMA_MESH))
-	$(call run_folder,$(CAL)/ut$*,$(SIGMA_MESH),$(SIGMA_SURFACES))
+	$(call run_folder,$(CAL)/ut$*,$(SIGMA_MESH),$(SIGMA_SURFACES),,$(if $(COARSE_CELLS),$(if $(SIGMA_THREADS),HEART_THREADS=$(SIGMA_THREADS))))
 
 .SECONDEXPANSION:
 $(CAL)/ut%/update.yaml: $(CAL)/ut%/design.csv $(OBSERVED) $$(addsuffix /status,$$(call run_folders,$(CAL)/ut$$*) $(if $(COARSE_CELLS),$(CAL)/ut$$*/fine))
@@ -94,7 +96,11 @@ $(CAL)/ut%/update.yaml: $(CAL)/ut%/design.csv $(OBSERVED) $$(addsuffix /status,$
 
 # The iterations, one make each (design, then its runs side by side). From the second on, the
 # centre run (the last X_new) goes first: when it matches to UT_TOL the calibration stops there
-# without the other 2n runs. Otherwise the update, until UT_ITERATIONS are done.
+# without the other 2n runs. Otherwise the update, until UT_ITERATIONS are done. Multi-fidelity
+# runs the fine centre alone first in the first iteration too (with all the cores its threads
+# can use), then the coarse sigma points side by side, one thread each (SIGMA_THREADS): a 10k
+# beat is no faster on two threads (11.7 s on one and on two here), and two runs of two
+# threads on two cores, or a fine run beside coarse ones, slow each other down (docs/calibration.md).
 UT_CHECK = $(BIN)/heart-ut check $(1) --observed $(OBSERVED) --observe $(OBSERVE) --tol $(UT_TOL) -q
 SUBMAKE = $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P)
 # '+': the sub-makes reach $(MAKE) through SUBMAKE, which make does not see as recursive; without
@@ -102,7 +108,8 @@ SUBMAKE = $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) P=$(P)
 $(CAL)/calibrated.yaml: $(PARAMS) $(OBSERVED) $(SIGMA_MESH) $(SIGMA_SURFACES) $(call unloaded_of,$(SIGMA_MESH)) $(call unloaded_of,$(MODEL)) | $(CAL)
 	+@k=1; while :; do \
 	  d=$(CAL)/ut$$k; $(SUBMAKE) $$d/design.csv || exit 1; \
-	  if [ $$k -gt 1 ]; then $(SUBMAKE) $(call CENTRE_RUN,$$d)/status || exit 1; \
+	  if [ $$k -gt 1 ] || [ -n "$(COARSE_CELLS)" ]; then $(SUBMAKE) $(call CENTRE_RUN,$$d)/status || exit 1; fi; \
+	  if [ $$k -gt 1 ]; then \
 	    if [ "$$($(call UT_CHECK,$(call CENTRE_RUN,$$d)))" = converged ]; then final=$$d/base.yaml; break; fi; fi; \
 	  $(SUBMAKE) $$d/update.yaml || exit 1; final=$$d/params_new.yaml; \
 	  if grep -q '^converged: true' $$d/update.yaml || [ $$k -ge $(UT_ITERATIONS) ]; then break; fi; \

@@ -30,13 +30,13 @@ heart_beat = $(LAUNCHER) $(BIN)/heart-simulate --mesh $(1) --surfaces $(2) \
 heart_unload = $(LAUNCHER) $(BIN)/heart-unload --mesh $(1) --surfaces $(2) $(if $(3),--params $(3)) \
   -o $(dir $(1))unloaded.vtu --summary $(dir $(1))unload.csv
 
-# $(call run_folder,FOLDER,MESH,SURFACES[,MORE]): one run of a sweep or a calibration, from
-# FOLDER/params.yaml. The run leaves its log, its exit code in FOLDER/status, and curves.csv
-# only if it succeeded; a failed run does not stop make (the step that reads the runs names
-# it). Delete a run's status to run it again.
+# $(call run_folder,FOLDER,MESH,SURFACES[,MORE[,ENV]]): one run of a sweep or a calibration,
+# from FOLDER/params.yaml (ENV: variable assignments for its command). The run leaves its
+# log, its exit code in FOLDER/status, and curves.csv only if it succeeded; a failed run does
+# not stop make (the step that reads the runs names it). Delete a run's status to run it again.
 define run_folder
 	@rm -f $(1)/curves.csv $(1)/beat.csv $(1)/status
-	@$(call heart_beat,$(2),$(3),$(1)/params.yaml,$(1),$(4)) > $(1)/log 2>&1; \
+	@$(5) $(call heart_beat,$(2),$(3),$(1)/params.yaml,$(1),$(4)) > $(1)/log 2>&1; \
 	  code=$$?; echo $$code > $(1)/status.tmp && mv $(1)/status.tmp $(1)/status; \
 	  echo "$(1): exit $$code$$(grep -m1 -o 'LV: EDV.*EF [0-9.]*%' $(1)/log | sed 's/^/, /')"
 endef
