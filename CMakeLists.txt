@@ -15,6 +15,10 @@ set(CMAKE_CXX_FLAGS_SANITIZE "-O1 -g -fno-omit-frame-pointer -fsanitize=address,
 set(CMAKE_C_FLAGS_SANITIZE "${CMAKE_CXX_FLAGS_SANITIZE}")
 set(CMAKE_EXE_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined")
 set(CMAKE_SHARED_LINKER_FLAGS_SANITIZE "-fsanitize=address,undefined")
+# "Fuzz" (Clang): the same sanitizers with libFuzzer's coverage, for tests/fuzz (scripts/fuzz.sh).
+set(CMAKE_CXX_FLAGS_FUZZ "${CMAKE_CXX_FLAGS_SANITIZE} -fsanitize=fuzzer-no-link")
+set(CMAKE_C_FLAGS_FUZZ "${CMAKE_CXX_FLAGS_FUZZ}")
+set(CMAKE_EXE_LINKER_FLAGS_FUZZ "-fsanitize=address,undefined")
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CHOLMOD REQUIRED)
@@ -40,7 +44,10 @@ add_subdirectory(bench)
 
 # Not CTest's BUILD_TESTING: a dependency's config leaves it OFF in the cache.
 option(HEART_TESTS "Build the test suite" ON)
+option(HEART_FUZZ "Build the libFuzzer harnesses (Clang; scripts/fuzz.sh)" OFF)
 if(HEART_TESTS)
   enable_testing()
   add_subdirectory(tests)
+elseif(HEART_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -15,6 +15,7 @@ packages=(
   libgtest-dev zlib1g-dev
   libnlopt-dev libnlopt-cxx-dev gnuplot-nox
   slurm-wlm munge
+  clang libclang-rt-14-dev   # libFuzzer (scripts/fuzz.sh)
 )
 
 missing=()

@@ -1,9 +1,19 @@
 #!/usr/bin/env bash
-# Sets up and runs the whole test suite (CTest). --sanitize: the ASan+UBSan build instead.
+# Sets up and runs the test suite (CTest).
+# Usage: scripts/test.sh [--sanitize [io]]
+#   the Release build and every test; --sanitize: the ASan+UBSan build instead; --sanitize io:
+#   that build of the readers alone and the tests labelled io (their unit tests and the fuzz
+#   harnesses' replays of the seeds and of every crash found), as CI runs it.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 "$root/scripts/build.sh" "$@"
 dir="$root/build"
 [ "${1:-}" = "--sanitize" ] && dir="$root/build-sanitize"
+label=()
+[ "${2:-}" = "io" ] && label=(-L io)
 cd "$dir"
-ctest -j "$(nproc)" --output-on-failure
+# A sanitizer's report fails the test: halt_on_error is UBSan's default here
+# (-fno-sanitize-recover) and ASan's.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:malloc_context_size=30:fast_unwind_on_malloc=0} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}
+ctest -j "$(nproc)" --output-on-failure "${label[@]}"

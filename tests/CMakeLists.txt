@@ -2,7 +2,8 @@ include(GoogleTest)
 
 add_library(heart_test_support STATIC support/test_support.cpp)
 target_include_directories(heart_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(heart_test_support PUBLIC heart GTest::gtest GTest::gtest_main)
+# Only heart_io: the io tests build without the rest (the sanitizer build in CI, label "io").
+target_link_libraries(heart_test_support PUBLIC heart_io GTest::gtest GTest::gtest_main)
 target_compile_definitions(heart_test_support PUBLIC
   HEART_TOOLS_DIR="$<TARGET_FILE_DIR:heart-volumes>"
   HEART_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -10,14 +11,17 @@ target_compile_definitions(heart_test_support PUBLIC
 # One test program per concern, mirroring lib/heart/.
 function(heart_test name)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE heart_test_support)
+  target_link_libraries(${name} PRIVATE heart_test_support heart)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
 heart_test(test_core core/test_units.cpp)
 heart_test(test_cli cli/test_output_files.cpp)
-heart_test(test_io io/test_csv.cpp io/test_parameters.cpp io/test_vtk_files.cpp
-           io/test_image_files.cpp)
+add_executable(test_io io/test_csv.cpp io/test_parameters.cpp io/test_vtk_files.cpp
+               io/test_image_files.cpp io/test_hostile_input.cpp)
+target_link_libraries(test_io PRIVATE heart_test_support)
+gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS io)
+add_subdirectory(fuzz)
 heart_test(test_image image/test_displacement_field.cpp image/test_distance_transform.cpp)
 heart_test(test_mesh mesh/test_cavity.cpp mesh/test_surface_repair.cpp mesh/test_ellipsoid_shell.cpp
            mesh/test_tet_mesh_ops.cpp mesh/test_chord_correction.cpp)

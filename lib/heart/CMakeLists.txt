@@ -1,5 +1,25 @@
 configure_file(version.h.in ${CMAKE_CURRENT_BINARY_DIR}/include/heart/version.h)
 
+# The readers and writers of every file a user hands in, with what they need (units, the mesh
+# value types): a library of their own so that the fuzz harnesses and the sanitizer build in
+# CI compile them alone (tests/fuzz, scripts/test.sh --sanitize io).
+add_library(heart_io STATIC
+  core/units.cpp
+  io/csv.cpp
+  io/files.cpp
+  io/image_files.cpp
+  io/input_limits.cpp
+  io/legacy_vtk.cpp
+  io/parameters.cpp
+  io/vtk_files.cpp
+  io/yaml_files.cpp
+  mesh/mesh.cpp
+)
+target_include_directories(heart_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>)
+target_link_libraries(heart_io PUBLIC Eigen3::Eigen ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
+                      yaml-cpp spdlog::spdlog fmt::fmt)
+vtk_module_autoinit(TARGETS heart_io MODULES ${VTK_LIBRARIES})
+
 add_library(heart STATIC
   beat/beat.cpp
   beat/beat_model.cpp
@@ -18,7 +38,6 @@ add_library(heart STATIC
   cli/progress.cpp
   cli/tool.cpp
   core/parallel.cpp
-  core/units.cpp
   circulation/ventricle_flow.cpp
   circulation/windkessel.cpp
   ep/activation.cpp
@@ -27,11 +46,6 @@ add_library(heart STATIC
   fibres/rule_based.cpp
   image/displacement_field.cpp
   image/distance_transform.cpp
-  io/csv.cpp
-  io/files.cpp
-  io/image_files.cpp
-  io/parameters.cpp
-  io/vtk_files.cpp
   linalg/blas.cpp
   linalg/sparse_cholesky.cpp
   linalg/supernodal_ldl.cpp
@@ -50,7 +64,6 @@ add_library(heart STATIC
   mesh/heart_surfaces.cpp
   mesh/label_preprocess.cpp
   mesh/mesh_quality.cpp
-  mesh/mesh.cpp
   mesh/surface_repair.cpp
   mesh/tet_mesh_ops.cpp
   observe/cavity_series.cpp
@@ -79,7 +92,7 @@ target_include_directories(heart PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 target_link_libraries(heart PUBLIC
-  heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD SuiteSparse::UMFPACK
+  heart_io heart_cgal Eigen3::Eigen SuiteSparse::CHOLMOD SuiteSparse::UMFPACK
   ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
   yaml-cpp CLI11::CLI11 spdlog::spdlog fmt::fmt Threads::Threads NLopt::nlopt)
 vtk_module_autoinit(TARGETS heart MODULES ${VTK_LIBRARIES})

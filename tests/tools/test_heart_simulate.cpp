@@ -144,7 +144,8 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
   TetMesh bad = io::read_tet_mesh(d / "a.vtu");
   std::swap(bad.tets[7][0], bad.tets[7][1]);
   io::write_tet_mesh(d / "inverted.vtu", bad);
-  refuse(fmt::format("--mesh {0}/inverted.vtu --surfaces {0}/s.vtp", ds), "cell 7 is inverted");
+  refuse(fmt::format("--mesh {0}/inverted.vtu --surfaces {0}/s.vtp", ds),
+         "inverted and 0 flat tetrahedra of 1140 (the first: cell 7)");
 }
 
 TEST(HeartSimulate, UnloadedReferenceStartsTheBeatAtTheImage) {

@@ -11,6 +11,7 @@
 #include "heart/calibrate/run_results.h"
 #include "heart/core/error.h"
 #include "heart/io/files.h"
+#include "heart/io/yaml_files.h"
 
 namespace heart::calibrate {
 
@@ -239,12 +240,7 @@ Study next_study(const std::filesystem::path& previous, const io::ParameterSchem
   const auto path = previous / "update.yaml";
   if (!std::filesystem::exists(path))
     fail_input("{}: missing; run heart-ut update on {} first", path.string(), previous.string());
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path.string());
-  } catch (const YAML::Exception& e) {
-    fail_input("{}: {}", path.string(), e.what());
-  }
+  const YAML::Node root = io::load_yaml_file(path);
   Eigen::VectorXd sd(static_cast<Eigen::Index>(prev.space.size()));
   Eigen::VectorXd theta(sd.size());
   for (std::size_t i = 0; i < prev.space.size(); ++i) {

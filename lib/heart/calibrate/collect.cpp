@@ -76,12 +76,8 @@ Collected read_collected(const std::filesystem::path& path) {
   const auto runs = static_cast<Eigen::Index>(c.status.size());
   c.Z.resize(static_cast<Eigen::Index>(c.keys.size()), runs);
   for (std::size_t i = 0; i < c.keys.size(); ++i) {
-    const auto& cells = c.table.text(c.keys[i].column());
-    for (Eigen::Index j = 0; j < runs; ++j) {
-      const std::string& cell = cells[std::size_t(j)];
-      c.Z(Eigen::Index(i), j) =
-          cell.empty() ? std::numeric_limits<double>::quiet_NaN() : std::stod(cell);
-    }
+    const auto values = c.table.numbers_or_nan(c.keys[i].column());
+    for (Eigen::Index j = 0; j < runs; ++j) c.Z(Eigen::Index(i), j) = values[std::size_t(j)];
   }
   for (const auto& s : c.status) c.failed += s != "ok";
   return c;

@@ -11,6 +11,7 @@
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/files.h"
+#include "heart/io/yaml_files.h"
 
 namespace heart::calibrate {
 namespace {
@@ -165,12 +166,7 @@ Study read_study(const std::filesystem::path& folder, const io::ParameterSchema&
   const auto yaml_path = folder / "design.yaml";
   Study s(schema);
   s.space = read_space(yaml_path, schema, true);
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(yaml_path.string());
-  } catch (const YAML::Exception& e) {
-    fail_input("{}: {}", yaml_path.string(), e.what());
-  }
+  const YAML::Node root = io::load_yaml_file(yaml_path);
   if (!root["kind"]) fail_input("{}: no 'kind'", yaml_path.string());
   s.kind = root["kind"].as<std::string>();
   if (s.kind != "oat" && s.kind != "grid" && s.kind != "sigma")

@@ -10,6 +10,7 @@
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/files.h"
+#include "heart/io/yaml_files.h"
 
 namespace heart::calibrate {
 
@@ -128,15 +129,8 @@ ParameterSpace space_with_all_ranges(const io::ParameterSchema& schema) {
 
 ParameterSpace read_space(const std::filesystem::path& path, const io::ParameterSchema& schema,
                           bool study) {
-  std::ifstream in = io::open_input(path);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string src = path.string();
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    fail_input("{}:{}: malformed YAML: {}", src, e.mark.line + 1, e.msg);
-  }
+  const YAML::Node root = io::load_yaml_file(path);
   if (!root.IsMap() || !root["parameters"] || !root["parameters"].IsMap())
     fail_input("{}: expected a map 'parameters:' of schema keys", src);
   for (const auto& kv : root) {

@@ -1,12 +1,15 @@
 #include "heart/io/csv.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "heart/core/error.h"
 #include "heart/io/files.h"
+#include "heart/io/input_limits.h"
 
 namespace heart::io {
 namespace {
@@ -43,10 +46,22 @@ const std::vector<std::string>& Table::text(const std::string& name) const {
 }
 
 std::vector<double> Table::numbers(const std::string& name) const {
+  return parse_numbers(name, false);
+}
+
+std::vector<double> Table::numbers_or_nan(const std::string& name) const {
+  return parse_numbers(name, true);
+}
+
+std::vector<double> Table::parse_numbers(const std::string& name, bool empty_is_nan) const {
   const auto& col = cells_[index(name)];
   std::vector<double> out(col.size());
   for (std::size_t r = 0; r < col.size(); ++r) {
     const std::string& s = col[r];
+    if (empty_is_nan && s.empty()) {
+      out[r] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
     double v = 0;
     auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
     if (s.empty() || ec != std::errc() || ptr != s.data() + s.size() || !std::isfinite(v)) {
@@ -98,6 +113,7 @@ std::string format_number(double v, int digits) {
 
 Table read_csv(const std::filesystem::path& path) {
   std::ifstream in = open_input(path);
+  check_text_size(path);
   Table table(path.string());
   std::string line;
   int lineno = 0;
@@ -106,6 +122,14 @@ Table read_csv(const std::filesystem::path& path) {
     ++lineno;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.find_first_not_of(" \t") == std::string::npos || line[0] == '#') continue;
+    // Counted before the cells are made: a row of ten million commas is refused unsplit.
+    const auto n_cells = static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1;
+    if (!header)
+      check_count(path, "the header's column count", static_cast<double>(n_cells),
+                  input_limits().columns, "columns");
+    else if (n_cells != table.columns().size())
+      fail_input("{}:{}: {} cells, expected {} as in the header", path.string(), lineno, n_cells,
+                 table.columns().size());
     auto cells = split(line);
     if (!header) {
       for (const auto& c : cells)

@@ -20,6 +20,8 @@ class Table {
   // The column as numbers; InputError naming the file, column and line when it is missing or
   // a cell is not a number.
   std::vector<double> numbers(const std::string& name) const;
+  // The same, with NaN for empty cells (a failed run's observations).
+  std::vector<double> numbers_or_nan(const std::string& name) const;
   const std::vector<std::string>& text(const std::string& name) const;
 
   // Appending columns: all columns must end up with the same length.
@@ -34,6 +36,7 @@ class Table {
 
  private:
   std::size_t index(const std::string& name) const;
+  std::vector<double> parse_numbers(const std::string& name, bool empty_is_nan) const;
 
   std::string source_;
   std::vector<std::string> names_;

@@ -4,6 +4,7 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <map>
 #include <sstream>
@@ -11,6 +12,7 @@
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/files.h"
+#include "heart/io/input_limits.h"
 
 namespace heart::io {
 namespace fs = std::filesystem;
@@ -122,8 +124,26 @@ void check_geometry(const Image& img, const fs::path& path) {
       fail_input("{}: voxel spacing along axis {} is {}, expected > 0", path.string(), a,
                  img.spacing[a] / units::mm);
   }
+  if (!img.origin.allFinite() || !img.direction.allFinite())
+    fail_input("{}: the image's origin or direction is not finite", path.string());
   if (std::abs(img.direction.determinant()) < 1e-6)
     fail_input("{}: the direction matrix is singular", path.string());
+}
+
+// The image's voxel count and components against the limits, before anything is allocated.
+void check_image_size(const fs::path& path, const std::array<double, 3>& dims, double components) {
+  const auto& limits = input_limits();
+  for (int a = 0; a < 3; ++a) {
+    if (!(dims[a] >= 1))
+      fail_input("{}: image size along axis {} is {}, expected >= 1", path.string(), a, dims[a]);
+    check_count(path, fmt::format("the image size along axis {}", a), dims[a], limits.voxels,
+                "voxels");
+  }
+  if (!(components >= 1))
+    fail_input("{}: {} components per voxel, expected >= 1", path.string(), components);
+  check_count(path, "the components per voxel", components, limits.components, "components");
+  check_count(path, "the voxel values (voxels x components)",
+              dims[0] * dims[1] * dims[2] * components, limits.voxels, "voxels");
 }
 
 // ---------------------------------------------------------------- MetaImage
@@ -143,8 +163,9 @@ std::vector<double> numbers_of(const std::string& value, std::size_t expected,
   std::istringstream in(value);
   std::vector<double> out;
   double v;
-  while (in >> v) out.push_back(v);
-  if (out.size() != expected || !in.eof())
+  while (out.size() <= expected && in >> v) out.push_back(v);
+  if (out.size() != expected || !in.eof() ||
+      !std::all_of(out.begin(), out.end(), [](double x) { return std::isfinite(x); }))
     fail_input("{}: header key {} = '{}', expected {} numbers", path.string(), key, value,
                expected);
   return out;
@@ -188,11 +209,16 @@ Image read_metaimage(const fs::path& path) {
   };
   if (header.count("ObjectType") && header["ObjectType"] != "Image")
     fail_input("{}: ObjectType = {}, expected Image", path.string(), header["ObjectType"]);
-  const int ndims = static_cast<int>(numbers_of(get("NDims"), 1, "NDims", path)[0]);
-  if (ndims != 2 && ndims != 3) fail_input("{}: NDims = {}, expected 2 or 3", path.string(), ndims);
+  const double ndims_read = numbers_of(get("NDims"), 1, "NDims", path)[0];
+  if (ndims_read != 2 && ndims_read != 3)
+    fail_input("{}: NDims = {}, expected 2 or 3", path.string(), ndims_read);
+  const int ndims = static_cast<int>(ndims_read);
 
   Image img;
   const auto dims = numbers_of(get("DimSize"), ndims, "DimSize", path);
+  const double channels =
+      numbers_of(get_any({"ElementNumberOfChannels"}, "1"), 1, "ElementNumberOfChannels", path)[0];
+  check_image_size(path, {dims[0], dims[1], ndims == 3 ? dims[2] : 1}, channels);
   const auto spacing =
       numbers_of(get_any({"ElementSpacing", "ElementSize"}, ""), ndims, "ElementSpacing", path);
   const auto offset =
@@ -209,9 +235,7 @@ Image read_metaimage(const fs::path& path) {
     for (int b = 0; b < ndims; ++b) img.direction(b, a) = tm[a * ndims + b];
   }
   if (ndims == 2) img.size[2] = 1;
-  img.components = static_cast<int>(
-      numbers_of(get_any({"ElementNumberOfChannels"}, "1"), 1, "ElementNumberOfChannels", path)[0]);
-  if (img.components < 1) fail_input("{}: ElementNumberOfChannels < 1", path.string());
+  img.components = static_cast<int>(channels);
   const std::string type = get("ElementType");
   auto t = kMetTypes.find(type);
   if (t == kMetTypes.end())
@@ -240,14 +264,20 @@ Image read_metaimage(const fs::path& path) {
     slurp(raw);
   }
 
-  std::vector<unsigned char> bytes(nbytes);
+  std::vector<unsigned char> bytes;
   if (compressed) {
-    uLongf out_len = nbytes;
     std::size_t in_len = stored.size();
-    if (header.count("CompressedDataSize"))
-      in_len = std::min<std::size_t>(
-          in_len, static_cast<std::size_t>(
-                      numbers_of(header["CompressedDataSize"], 1, "CompressedDataSize", path)[0]));
+    if (header.count("CompressedDataSize")) {
+      const double claimed =
+          numbers_of(header["CompressedDataSize"], 1, "CompressedDataSize", path)[0];
+      if (claimed >= 0 && claimed < static_cast<double>(in_len))
+        in_len = static_cast<std::size_t>(claimed);
+    }
+    // No more than zlib can make of the bytes there are, before the buffer is allocated.
+    check_inflation(path, "the voxel data", static_cast<double>(nbytes),
+                    static_cast<double>(in_len));
+    bytes.resize(nbytes);
+    uLongf out_len = nbytes;
     if (uncompress(bytes.data(), &out_len, stored.data(), in_len) != Z_OK || out_len != nbytes)
       fail_input("{}: compressed voxel data is corrupt or shorter than DimSize says ({} bytes)",
                  path.string(), nbytes);
@@ -255,7 +285,8 @@ Image read_metaimage(const fs::path& path) {
     if (stored.size() < nbytes)
       fail_input("{}: {} bytes of voxel data, expected {} from DimSize and ElementType",
                  path.string(), stored.size(), nbytes);
-    std::copy_n(stored.begin(), nbytes, bytes.begin());
+    stored.resize(nbytes);
+    bytes = std::move(stored);
   }
   if (msb) {
     const int w = bytes_of(img.pixel);
@@ -312,8 +343,12 @@ struct NiftiDeleter {
 Image read_nifti(const fs::path& path) {
   require_readable(path);
   nifti_set_debug_level(0);
-  std::unique_ptr<nifti_image, NiftiDeleter> nim(nifti_image_read(path.c_str(), 1));
-  if (!nim || !nim->data) fail_input("{}: not a readable NIfTI file", path.string());
+  // The header alone first: its dimensions are checked before nifticlib allocates the data.
+  std::unique_ptr<nifti_image, NiftiDeleter> nim(nifti_image_read(path.c_str(), 0));
+  if (!nim) fail_input("{}: not a readable NIfTI file", path.string());
+  for (int d = 1; d <= 7; ++d)
+    if (nim->dim[d] < 0 || (d <= nim->dim[0] && nim->dim[d] < 1))
+      fail_input("{}: dim[{}] = {}, expected >= 1", path.string(), d, nim->dim[d]);
   if (nim->nt > 1)
     fail_input("{}: {} time points (dim[4]); expected one volume (vectors go in dim[5])",
                path.string(), nim->nt);
@@ -322,6 +357,22 @@ Image read_nifti(const fs::path& path) {
   auto t = kNiftiTypes.find(nim->datatype);
   if (t == kNiftiTypes.end())
     fail_input("{}: NIfTI datatype {} is not supported", path.string(), nim->datatype);
+  check_image_size(
+      path,
+      {static_cast<double>(nim->nx), static_cast<double>(std::max<int64_t>(nim->ny, 1)),
+       static_cast<double>(std::max<int64_t>(nim->nz, 1))},
+      static_cast<double>(std::max<int64_t>(nim->nu, 1)));
+  {
+    const double data_bytes = static_cast<double>(nim->nvox) * nim->nbyper;
+    const double stored = static_cast<double>(file_bytes(path));
+    if (extension(path) == ".nii.gz")
+      check_inflation(path, "the voxel data", data_bytes, stored);
+    else if (data_bytes + static_cast<double>(nim->iname_offset) > stored)
+      fail_input("{}: {} bytes, too short for the {:.0f} bytes of voxel data its header claims",
+                 path.string(), stored, data_bytes);
+  }
+  if (nifti_image_load(nim.get()) != 0 || !nim->data)
+    fail_input("{}: the NIfTI voxel data cannot be read", path.string());
 
   double scale = units::mm;
   switch (nim->xyz_units) {

@@ -11,6 +11,7 @@
 #include "heart/core/units.h"
 #include "heart/io/csv.h"
 #include "heart/io/files.h"
+#include "heart/io/yaml_files.h"
 
 namespace heart::io {
 
@@ -75,25 +76,30 @@ void flatten(const YAML::Node& node, const std::string& prefix, const std::strin
 
 }  // namespace
 
-Parameters parse_parameters(const std::string& yaml, const std::string& source,
-                            const ParameterSchema& schema) {
+namespace {
+
+Parameters parameters_from(const YAML::Node& root, const std::string& source,
+                           const ParameterSchema& schema) {
   Parameters params(schema);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    fail_input("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg);
-  }
   if (root.IsNull()) return params;
   if (!root.IsMap()) fail_input("{}: expected a map of parameters at the top level", source);
-  flatten(root, "", source, params);
+  try {
+    flatten(root, "", source, params);
+  } catch (const YAML::Exception& e) {  // a key that is not a scalar, say
+    fail_input("{}:{}: {}", source, e.mark.line + 1, e.msg);
+  }
   return params;
 }
 
+}  // namespace
+
+Parameters parse_parameters(const std::string& yaml, const std::string& source,
+                            const ParameterSchema& schema) {
+  return parameters_from(load_yaml(yaml, source), source, schema);
+}
+
 Parameters read_parameters(const std::filesystem::path& path, const ParameterSchema& schema) {
-  std::ifstream in = open_input(path);
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_parameters(text, path.string(), schema);
+  return parameters_from(load_yaml_file(path), path.string(), schema);
 }
 
 void write_parameters(const std::filesystem::path& path, const Parameters& params) {

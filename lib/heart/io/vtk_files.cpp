@@ -7,7 +7,6 @@
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
-#include <vtkGenericDataObjectReader.h>
 #include <vtkIdList.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
@@ -21,14 +20,21 @@
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
+#include <Eigen/Geometry>
 
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
 #include <fstream>
-#include <regex>
+#include <optional>
 #include <sstream>
+#include <string_view>
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/files.h"
+#include "heart/io/input_limits.h"
+#include "heart/io/legacy_vtk.h"
 
 namespace heart::io {
 namespace fs = std::filesystem;
@@ -71,15 +77,28 @@ double length_scale(vtkFieldData* fd, const fs::path& path) {
   fail_input("{}: FieldData length_unit is '{}', expected 'mm' or 'm'", path.string(), u);
 }
 
-Points to_points(vtkPoints* pts, double scale) {
+Points to_points(vtkPoints* pts, double scale, const fs::path& path) {
   const vtkIdType n = pts ? pts->GetNumberOfPoints() : 0;
   Points out(3, n);
   for (vtkIdType i = 0; i < n; ++i) {
     double p[3];
     pts->GetPoint(i, p);
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+      fail_input("{}: point {} is ({}, {}, {}), expected finite coordinates", path.string(), i,
+                 p[0], p[1], p[2]);
     out.col(i) = Eigen::Vector3d(p[0], p[1], p[2]) * scale;
   }
   return out;
+}
+
+// A cell's point id, in range before it is narrowed to int.
+int point_id(vtkIdList* ids, vtkIdType k, vtkIdType n_points, vtkIdType cell,
+             const fs::path& path) {
+  const vtkIdType v = ids->GetId(k);
+  if (v < 0 || v >= n_points)
+    fail_input("{}: cell {} refers to point {}, but there are {} points", path.string(), cell, v,
+               n_points);
+  return static_cast<int>(v);
 }
 
 vtkSmartPointer<vtkPoints> from_points(const Points& pts) {
@@ -144,9 +163,234 @@ void add_field_data(vtkDataObject* obj) {
   add("heartcal_version", "1");
 }
 
+// ---------------------------------------------------------------- claims before allocation
+// VTK's readers allocate what a header claims before they read the data, so every count a
+// header names is checked first: against the limits, and against what the file's bytes can
+// hold (at least one byte per value, deflated at most kMaxDeflateRatio to one in XML files).
+
+// The value of attribute `name` in a tag's attribute text (`name = "value"` or with single
+// quotes); nullopt when absent. Written by hand: std::regex recurses once per character and
+// overflows the stack on a long attribute.
+std::optional<std::string> attribute(std::string_view attrs, std::string_view name) {
+  for (std::size_t at = attrs.find(name); at != std::string_view::npos;
+       at = attrs.find(name, at + 1)) {
+    const bool starts = at == 0 || std::isspace(static_cast<unsigned char>(attrs[at - 1]));
+    std::size_t q = at + name.size();
+    while (q < attrs.size() && std::isspace(static_cast<unsigned char>(attrs[q]))) ++q;
+    if (!starts || q >= attrs.size() || attrs[q] != '=') continue;
+    ++q;
+    while (q < attrs.size() && std::isspace(static_cast<unsigned char>(attrs[q]))) ++q;
+    if (q >= attrs.size() || (attrs[q] != '"' && attrs[q] != '\'')) continue;
+    const std::size_t end = attrs.find(attrs[q], q + 1);
+    if (end == std::string_view::npos) return std::nullopt;
+    return std::string(attrs.substr(q + 1, end - q - 1));
+  }
+  return std::nullopt;
+}
+
+// Base64 of VTK's binary data, decoded up to `bytes` bytes (fewer if the text ends first).
+std::string base64_prefix(std::string_view text, std::size_t bytes) {
+  auto value = [](char c) -> int {
+    if (c >= 'A' && c <= 'Z') return c - 'A';
+    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
+    if (c >= '0' && c <= '9') return c - '0' + 52;
+    return c == '+' ? 62 : c == '/' ? 63 : -1;
+  };
+  std::string out;
+  unsigned buffer = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (out.size() >= bytes || c == '=' || c == '<') break;
+    const int v = value(c);
+    if (v < 0) continue;  // white space
+    buffer = (buffer << 6) | static_cast<unsigned>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += static_cast<char>((buffer >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
+// The VTK XML part of a file: its counts against the limits and the file's size, and the
+// header of every binary or appended data array (its byte count, or the block table of
+// zlib-compressed data) against the bytes that follow it, since VTK allocates what those
+// headers say before it reads.
+void check_xml_claims(const fs::path& path) {
+  const auto& limits = input_limits();
+  const double bytes = static_cast<double>(file_bytes(path));
+  const double most_values = kMaxDeflateRatio * bytes + 1024;
+  std::ifstream in = open_input(path, true);
+  // The XML up to the appended data (where binary follows), read in chunks.
+  std::string xml, chunk(1 << 16, '\0');
+  std::size_t appended = std::string::npos;
+  while (in && appended == std::string::npos) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const std::size_t from = xml.size() > 16 ? xml.size() - 16 : 0;
+    xml.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
+    appended = xml.find("<AppendedData", from);
+    if (static_cast<double>(xml.size()) > limits.text_bytes) check_text_size(path);
+  }
+  std::size_t data_start = std::string::npos;  // the byte after the appended data's '_'
+  bool appended_base64 = false;
+  if (appended != std::string::npos) {
+    const std::size_t close = xml.find('>', appended);
+    if (close != std::string::npos) {
+      appended_base64 =
+          attribute(std::string_view(xml).substr(appended, close - appended), "encoding")
+              .value_or("raw") == "base64";
+      xml.resize(std::min(xml.size(), close + 1));
+      in.clear();
+      in.seekg(static_cast<std::streamoff>(close + 1));
+      for (char c; in.get(c);)
+        if (c == '_') {
+          data_start = static_cast<std::size_t>(in.tellg());
+          break;
+        } else if (!std::isspace(static_cast<unsigned char>(c))) {
+          break;
+        }
+    }
+  }
+  const std::string_view view(xml);
+
+  struct Claim {
+    const char* attribute;
+    double limit;
+    const char* key;
+    double values_each;  // values the file must hold per unit claimed
+  };
+  const Claim claims[] = {
+      {"NumberOfPoints", limits.points, "points", 3},
+      {"NumberOfCells", limits.cells, "cells", 1},
+      {"NumberOfVerts", limits.cells, "cells", 1},
+      {"NumberOfLines", limits.cells, "cells", 1},
+      {"NumberOfStrips", limits.cells, "cells", 1},
+      {"NumberOfPolys", limits.cells, "cells", 1},
+      {"NumberOfComponents", limits.components, "components", 0},
+      {"NumberOfTuples", std::max(limits.points, limits.cells), "points", 1},
+  };
+  double points = 0;
+  for (std::size_t open = view.find('<'); open != std::string_view::npos;
+       open = view.find('<', open + 1)) {
+    const std::size_t close = view.find('>', open);
+    if (close == std::string_view::npos) break;
+    const std::string_view tag = view.substr(open, close - open);
+    for (const Claim& c : claims) {
+      const auto value = attribute(tag, c.attribute);
+      if (!value) continue;
+      char* end = nullptr;
+      const double n = value->empty() ? -1 : std::strtod(value->c_str(), &end);
+      check_count(path, c.attribute, end && *end == '\0' ? n : -1, c.limit, c.key);
+      if (c.values_each > 0 && n * c.values_each > most_values)
+        fail_input("{}: {} claims {:.0f}, more than its {:.0f} bytes can hold", path.string(),
+                   c.attribute, n, bytes);
+      if (std::string_view(c.attribute) == "NumberOfPoints") points += n;
+    }
+  }
+  check_count(path, "the points of all pieces", points, limits.points, "points");
+
+  // The data arrays' headers.
+  const std::size_t file_tag = view.find("<VTKFile");
+  const std::string_view head =
+      file_tag == std::string_view::npos ? std::string_view() : view.substr(file_tag, 512);
+  const std::size_t word = attribute(head, "header_type").value_or("UInt32") == "UInt64" ? 8 : 4;
+  const bool big_endian = attribute(head, "byte_order").value_or("") == "BigEndian";
+  const bool compressed = attribute(head, "compressor").has_value();
+  auto word_at = [&](const std::string& raw, std::size_t k) {
+    std::uint64_t v = 0;
+    for (std::size_t b = 0; b < word; ++b) {
+      const auto byte = static_cast<unsigned char>(raw[k * word + (big_endian ? b : word - 1 - b)]);
+      v = (v << 8) | byte;
+    }
+    return static_cast<double>(v);
+  };
+  // A header read by `fetch(n)` (the first n bytes of the array's data), with `left` bytes of
+  // data after its start.
+  auto check_header = [&](const std::string& name, auto&& fetch, double left) {
+    if (!compressed) {
+      const std::string raw = fetch(word);
+      if (raw.size() < word) return;  // VTK reports the short read
+      if (word_at(raw, 0) > left)
+        fail_input("{}: data array '{}' claims {:.0f} bytes, {:.0f} follow", path.string(), name,
+                   word_at(raw, 0), left);
+      return;
+    }
+    std::string raw = fetch(3 * word);
+    if (raw.size() < 3 * word) return;
+    const double blocks = word_at(raw, 0), block = word_at(raw, 1), last = word_at(raw, 2);
+    if (blocks * word > left)
+      fail_input("{}: data array '{}' claims {:.0f} compressed blocks, {:.0f} bytes follow",
+                 path.string(), name, blocks, left);
+    // VTK allocates a block's buffer before it reads any: the nominal block size too must be
+    // what zlib could make of the bytes that follow.
+    check_inflation(path, fmt::format("the block size of data array '{}'", name), block, left);
+    if (last > block)
+      fail_input(
+          "{}: data array '{}': last block of {:.0f} bytes, larger than the block size "
+          "{:.0f}",
+          path.string(), name, last, block);
+    raw = fetch((3 + static_cast<std::size_t>(blocks)) * word);
+    if (raw.size() < (3 + blocks) * word) return;
+    double stored = 0;
+    for (std::size_t b = 0; b < static_cast<std::size_t>(blocks); ++b) {
+      const double packed = word_at(raw, 3 + b);
+      stored += packed;
+      // Every block inflates to `block` bytes, the last to `last` if that is not 0: no more
+      // than zlib makes of the block's bytes.
+      const bool final = b + 1 == static_cast<std::size_t>(blocks);
+      check_inflation(path, fmt::format("block {} of data array '{}'", b, name),
+                      final && last > 0 ? last : block, packed);
+    }
+    if (stored > left)
+      fail_input("{}: data array '{}' claims {:.0f} compressed bytes, {:.0f} follow", path.string(),
+                 name, stored, left);
+  };
+  for (const char* element : {"<DataArray", "<Array"}) {
+    for (std::size_t open = view.find(element); open != std::string_view::npos;
+         open = view.find(element, open + 1)) {
+      const std::size_t close = view.find('>', open);
+      if (close == std::string_view::npos) break;
+      const std::string_view tag = view.substr(open, close - open);
+      const std::string format = attribute(tag, "format").value_or("ascii");
+      const std::string name = attribute(tag, "Name").value_or("?");
+      if (format == "binary" && tag.back() != '/') {
+        const std::size_t end = view.find('<', close);
+        const std::string_view text =
+            view.substr(close + 1, (end == std::string_view::npos ? view.size() : end) - close - 1);
+        check_header(
+            name, [&](std::size_t n) { return base64_prefix(text, n); },
+            static_cast<double>(text.size()) * 3 / 4);
+      } else if (format == "appended" && data_start != std::string::npos) {
+        const auto offset = attribute(tag, "offset");
+        char* end = nullptr;
+        const double at = offset ? std::strtod(offset->c_str(), &end) : -1;
+        if (!offset || !end || *end != '\0' || !(at >= 0) ||
+            at + static_cast<double>(data_start) > bytes)
+          fail_input("{}: data array '{}' has offset '{}', outside the appended data",
+                     path.string(), name, offset.value_or(""));
+        const double left = appended_base64 ? (bytes - static_cast<double>(data_start) - at) * 3 / 4
+                                            : bytes - static_cast<double>(data_start) - at;
+        check_header(
+            name,
+            [&](std::size_t n) {
+              std::string raw(appended_base64 ? (n + 2) / 3 * 4 + 8 : n, '\0');
+              in.clear();
+              in.seekg(static_cast<std::streamoff>(data_start + static_cast<std::size_t>(at)));
+              in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
+              raw.resize(static_cast<std::size_t>(in.gcount()));
+              return appended_base64 ? base64_prefix(raw, n) : raw;
+            },
+            left);
+      }
+    }
+  }
+}
+
 template <class Reader>
 vtkSmartPointer<Reader> read_xml(const fs::path& path) {
   require_readable(path);
+  check_xml_claims(path);
   auto reader = vtkSmartPointer<Reader>::New();
   VtkMessages messages(reader);
   reader->SetFileName(path.c_str());
@@ -158,7 +402,7 @@ vtkSmartPointer<Reader> read_xml(const fs::path& path) {
 
 SurfaceMesh surface_from_polydata(vtkPolyData* pd, const fs::path& path) {
   SurfaceMesh out;
-  out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path));
+  out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path), path);
   if (pd->GetNumberOfStrips() > 0)
     fail_input("{}: triangle strips are not supported, expected polygons", path.string());
   const bool only_polys = pd->GetNumberOfVerts() == 0 && pd->GetNumberOfLines() == 0;
@@ -171,8 +415,9 @@ SurfaceMesh surface_from_polydata(vtkPolyData* pd, const fs::path& path) {
     const vtkIdType n = ids->GetNumberOfIds();
     if (n < 3) fail_input("{}: polygon {} has {} vertices", path.string(), c, n);
     for (vtkIdType k = 1; k + 1 < n; ++k) {
-      out.triangles.push_back({static_cast<int>(ids->GetId(0)), static_cast<int>(ids->GetId(k)),
-                               static_cast<int>(ids->GetId(k + 1))});
+      const vtkIdType np = pd->GetNumberOfPoints();
+      out.triangles.push_back({point_id(ids, 0, np, c, path), point_id(ids, k, np, c, path),
+                               point_id(ids, k + 1, np, c, path)});
       source_cell.push_back(first + c);
     }
   }
@@ -183,15 +428,18 @@ SurfaceMesh surface_from_polydata(vtkPolyData* pd, const fs::path& path) {
 
 SurfaceMesh surface_from_grid(vtkUnstructuredGrid* ug, const fs::path& path) {
   SurfaceMesh out;
-  out.points = to_points(ug->GetPoints(), length_scale(ug->GetFieldData(), path));
+  out.points = to_points(ug->GetPoints(), length_scale(ug->GetFieldData(), path), path);
   for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c) {
     if (ug->GetCellType(c) != VTK_TRIANGLE)
       fail_input("{}: cell {} is of VTK type {}, expected triangles", path.string(), c,
                  ug->GetCellType(c));
     vtkNew<vtkIdList> ids;
     ug->GetCellPoints(c, ids);
-    out.triangles.push_back({static_cast<int>(ids->GetId(0)), static_cast<int>(ids->GetId(1)),
-                             static_cast<int>(ids->GetId(2))});
+    const vtkIdType np = ug->GetNumberOfPoints();
+    if (ids->GetNumberOfIds() != 3)
+      fail_input("{}: triangle {} has {} points", path.string(), c, ids->GetNumberOfIds());
+    out.triangles.push_back({point_id(ids, 0, np, c, path), point_id(ids, 1, np, c, path),
+                             point_id(ids, 2, np, c, path)});
   }
   out.point_data = to_arrays(ug->GetPointData());
   out.cell_data = to_arrays(ug->GetCellData());
@@ -221,6 +469,31 @@ void check_indices(const auto& cells, Eigen::Index n_points, const fs::path& pat
                    n_points);
 }
 
+// Inverted or flat tetrahedra make every stage downstream (volumes, fibres, mechanics) wrong,
+// quietly: they are refused where the mesh comes in. Flat: a volume below 1e-12 of the cube of
+// its longest edge.
+void check_orientation(const TetMesh& mesh, const fs::path& path) {
+  std::size_t inverted = 0, flat = 0, first = 0;
+  for (std::size_t c = 0; c < mesh.tets.size(); ++c) {
+    const auto& t = mesh.tets[c];
+    const Eigen::Vector3d a = mesh.points.col(t[1]) - mesh.points.col(t[0]);
+    const Eigen::Vector3d b = mesh.points.col(t[2]) - mesh.points.col(t[0]);
+    const Eigen::Vector3d d = mesh.points.col(t[3]) - mesh.points.col(t[0]);
+    const double v6 = a.cross(b).dot(d);
+    const double edge =
+        std::max({a.norm(), b.norm(), d.norm(), (b - a).norm(), (d - a).norm(), (d - b).norm()});
+    const bool is_flat = std::abs(v6) <= 6e-12 * edge * edge * edge;
+    if (!is_flat && v6 > 0) continue;
+    if (inverted + flat == 0) first = c;
+    (is_flat ? flat : inverted)++;
+  }
+  if (inverted + flat > 0)
+    fail_input(
+        "{}: {} inverted and {} flat tetrahedra of {} (the first: cell {}); expected "
+        "positive volumes, points ordered as VTK_TETRA says",
+        path.string(), inverted, flat, mesh.tets.size(), first);
+}
+
 template <class Writer>
 void finish_write(Writer* writer, const fs::path& path) {
   VtkMessages messages(writer);
@@ -241,7 +514,7 @@ TetMesh read_tet_mesh(const fs::path& path) {
   auto reader = read_xml<vtkXMLUnstructuredGridReader>(path);
   vtkUnstructuredGrid* ug = reader->GetOutput();
   TetMesh out;
-  out.points = to_points(ug->GetPoints(), length_scale(ug->GetFieldData(), path));
+  out.points = to_points(ug->GetPoints(), length_scale(ug->GetFieldData(), path), path);
   out.tets.reserve(ug->GetNumberOfCells());
   vtkNew<vtkIdList> ids;
   for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c) {
@@ -249,10 +522,14 @@ TetMesh read_tet_mesh(const fs::path& path) {
       fail_input("{}: cell {} is of VTK type {}, expected linear tetrahedra (10)", path.string(), c,
                  ug->GetCellType(c));
     ug->GetCellPoints(c, ids);
-    out.tets.push_back({static_cast<int>(ids->GetId(0)), static_cast<int>(ids->GetId(1)),
-                        static_cast<int>(ids->GetId(2)), static_cast<int>(ids->GetId(3))});
+    const vtkIdType np = ug->GetNumberOfPoints();
+    if (ids->GetNumberOfIds() != 4)
+      fail_input("{}: tetrahedron {} has {} points", path.string(), c, ids->GetNumberOfIds());
+    out.tets.push_back({point_id(ids, 0, np, c, path), point_id(ids, 1, np, c, path),
+                        point_id(ids, 2, np, c, path), point_id(ids, 3, np, c, path)});
   }
   if (out.tets.empty()) fail_input("{}: the mesh has no tetrahedra", path.string());
+  check_orientation(out, path);
   out.point_data = to_arrays(ug->GetPointData());
   out.cell_data = to_arrays(ug->GetCellData());
   return out;
@@ -284,21 +561,7 @@ SurfaceMesh read_surface(const fs::path& path) {
   } else if (ext == ".vtu") {
     out = surface_from_grid(read_xml<vtkXMLUnstructuredGridReader>(path)->GetOutput(), path);
   } else if (ext == ".vtk") {
-    require_readable(path);
-    vtkNew<vtkGenericDataObjectReader> reader;
-    VtkMessages messages(reader);
-    reader->SetFileName(path.c_str());
-    reader->Update();
-    vtkDataObject* data = reader->GetOutput();
-    if (!messages.error().empty() || !data)
-      fail_input("{}: not a readable legacy VTK file: {}", path.string(), messages.error());
-    if (auto* pd = vtkPolyData::SafeDownCast(data))
-      out = surface_from_polydata(pd, path);
-    else if (auto* ug = vtkUnstructuredGrid::SafeDownCast(data))
-      out = surface_from_grid(ug, path);
-    else
-      fail_input("{}: legacy VTK dataset of type {}, expected POLYDATA or UNSTRUCTURED_GRID",
-                 path.string(), data->GetClassName());
+    out = read_legacy_surface(path);
   } else {
     fail_input("{}: unknown surface format '{}', expected .vtp, .vtk or .vtu", path.string(), ext);
   }
@@ -349,14 +612,14 @@ PolylineSet read_polylines(const fs::path& path) {
   const auto reader = read_xml<vtkXMLPolyDataReader>(path);
   vtkPolyData* pd = reader->GetOutput();
   PolylineSet out;
-  out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path));
+  out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path), path);
   vtkCellArray* lines = pd->GetLines();
   vtkNew<vtkIdList> ids;
   lines->InitTraversal();
-  while (lines->GetNextCell(ids)) {
+  for (vtkIdType c = 0; lines->GetNextCell(ids); ++c) {
     std::vector<int> l;
     for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
-      l.push_back(static_cast<int>(ids->GetId(k)));
+      l.push_back(point_id(ids, k, pd->GetNumberOfPoints(), c, path));
     out.lines.push_back(std::move(l));
   }
   if (out.lines.empty()) fail_input("{}: no polylines", path.string());
@@ -368,33 +631,36 @@ PolylineSet read_polylines(const fs::path& path) {
 
 std::vector<SeriesEntry> read_pvd(const fs::path& path) {
   std::ifstream in = open_input(path);
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
+  check_text_size(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (text.find("<Collection") == std::string::npos)
     fail_input("{}: not a ParaView data file (no <Collection>)", path.string());
   std::vector<SeriesEntry> out;
-  const std::regex dataset(R"(<DataSet\b([^>]*)>)");
-  const std::regex timestep(R"(timestep\s*=\s*"([^"]*)\")");
-  const std::regex file(R"(file\s*=\s*"([^"]*)\")");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), dataset);
-       it != std::sregex_iterator(); ++it) {
-    const std::string attrs = (*it)[1];
-    std::smatch t, f;
-    if (!std::regex_search(attrs, f, file))
+  for (std::size_t at = text.find("<DataSet"); at != std::string::npos;
+       at = text.find("<DataSet", at + 1)) {
+    const std::size_t b = at + 8;
+    if (b < text.size() && !std::isspace(static_cast<unsigned char>(text[b])) && text[b] != '/' &&
+        text[b] != '>')
+      continue;  // <DataSetFoo
+    const std::size_t e = text.find('>', b);
+    if (e == std::string::npos) fail_input("{}: a <DataSet> tag is not closed", path.string());
+    const std::string_view attrs(text.data() + b, e - b);
+    const auto file = attribute(attrs, "file");
+    if (!file || file->empty())
       fail_input("{}: a <DataSet> without a file attribute", path.string());
-    SeriesEntry e;
-    e.file = path.parent_path() / f[1].str();
-    if (std::regex_search(attrs, t, timestep)) {
-      try {
-        e.time_s = std::stod(t[1].str());
-      } catch (const std::exception&) {
-        fail_input("{}: timestep '{}' is not a number", path.string(), t[1].str());
-      }
+    check_count(path, "the <DataSet> entries", static_cast<double>(out.size() + 1),
+                input_limits().cells, "cells");
+    SeriesEntry entry;
+    entry.file = path.parent_path() / *file;
+    if (const auto t = attribute(attrs, "timestep")) {
+      char* end = nullptr;
+      entry.time_s = std::strtod(t->c_str(), &end);
+      if (t->empty() || *end != '\0' || !std::isfinite(entry.time_s))
+        fail_input("{}: timestep '{}' is not a number", path.string(), *t);
     } else {
-      e.time_s = static_cast<double>(out.size());
+      entry.time_s = static_cast<double>(out.size());
     }
-    out.push_back(e);
+    out.push_back(entry);
   }
   if (out.empty()) fail_input("{}: the collection has no <DataSet>", path.string());
   return out;

@@ -1,6 +1,7 @@
 #pragma once
 // VTK files: XML (.vtu volume meshes, .vtp surfaces, .pvd series; binary appended, zlib) and
-// legacy .vtk (read: versions 4.2 and 5.1, polydata or unstructured grids of triangles).
+// legacy .vtk (read by heart/io/legacy_vtk.h: versions 4.2 and 5.1, polydata or unstructured
+// grids of triangles).
 // Coordinates in files are mm in the LPS frame (FieldData SPACE and length_unit say so);
 // in memory they are metres.
 #include <filesystem>

@@ -14,6 +14,8 @@
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/files.h"
+#include "heart/io/input_limits.h"
+#include "heart/io/yaml_files.h"
 #include "heart/mech/quadratic_solid.h"
 #include "heart/mesh/quadratic_mesh.h"
 #include "heart/mesh/surface_repair.h"
@@ -106,13 +108,9 @@ std::vector<Triangle> tagged_triangles(const SurfaceMesh& s, int tag, Eigen::Ind
 
 }  // namespace
 
-StaticProblem parse_static_problem(const std::string& yaml, const std::string& source) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::Exception& e) {
-    fail_input("{}:{}: malformed YAML: {}", source, e.mark.line + 1, e.msg);
-  }
+namespace {
+
+StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
   StaticProblem p;
   p.source = source;
   Reader top(root, source, "");
@@ -243,8 +241,20 @@ StaticProblem parse_static_problem(const std::string& yaml, const std::string& s
   return p;
 }
 
+}  // namespace
+
+StaticProblem parse_static_problem(const std::string& yaml, const std::string& source) {
+  const YAML::Node root = io::load_yaml(yaml, source);
+  try {
+    return problem_from(root, source);
+  } catch (const YAML::Exception& e) {  // a key or value of the wrong kind
+    fail_input("{}:{}: {}", source, e.mark.line + 1, e.msg);
+  }
+}
+
 StaticProblem read_static_problem(const std::filesystem::path& path) {
   std::ifstream in = io::open_input(path);
+  io::check_text_size(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   return parse_static_problem(text, path.string());
 }

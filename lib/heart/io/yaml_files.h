@@ -1,0 +1,20 @@
+#pragma once
+// Loading YAML input (parameters, problems, designs, studies) with the checks every reader
+// needs: the file's size, the nesting depth, and the size of the tree once aliases are
+// expanded (a few lines of anchors can name 2^30 nodes), all within heart/io/input_limits.h,
+// so that walking the tree afterwards is bounded. Malformed YAML is an InputError naming the
+// source and line.
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <string>
+
+namespace heart::io {
+
+YAML::Node load_yaml(const std::string& text, const std::string& source);
+YAML::Node load_yaml_file(const std::filesystem::path& path);
+
+// The nodes a walk of the tree visits (aliases counted each time they are met), at most this.
+constexpr double kMaxYamlNodes = 1e6;
+
+}  // namespace heart::io
