@@ -40,15 +40,15 @@ run_one() {
   [ -n "${FUZZ_RUNS:-}" ] && budget=(-runs="$FUZZ_RUNS")
   local code=0
   # detect_leaks: readers must not leak on refusal either. ASan's options: a fault aborts.
-  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:malloc_context_size=30:fast_unwind_on_malloc=0 UBSAN_OPTIONS=print_stacktrace=1 \
+  ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     LSAN_OPTIONS=suppressions="$root/tests/fuzz/lsan.supp" \
     "$dir/tests/fuzz/fuzz_$h" "${budget[@]}" -timeout="${FUZZ_TIMEOUT:-10}" \
     -malloc_limit_mb="${FUZZ_MALLOC_MB:-2048}" -rss_limit_mb=4096 \
     -dict="$root/tests/fuzz/dict/$(dict_of "$h").dict" -artifact_prefix="$crashes/" \
     -print_final_stats=1 "$corpus" "$root/tests/fuzz/corpus/$h" >"$log" 2>&1 || code=$?
   local runs rate cov
-  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
+  rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo 0)
   printf '%-14s %10s runs %7s/s  cov %6s  corpus %5s  %s\n' "$h" "${runs:-0}" "${rate:-0}" \
     "${cov:-0}" "$(ls "$corpus" | wc -l)" "$([ $code -eq 0 ] && echo ok || echo "FOUND (exit $code): $crashes")"

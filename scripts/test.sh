@@ -12,8 +12,12 @@ dir="$root/build"
 label=()
 [ "${2:-}" = "io" ] && label=(-L io)
 cd "$dir"
+# On a fresh build, the tests' costs from a run of ours, so that CTest starts the long ones
+# (the synthetic patient's make all, 4 minutes) first instead of last.
+mkdir -p Testing/Temporary
+[ -f Testing/Temporary/CTestCostData.txt ] || cp "$root/tests/ctest_costs.txt" Testing/Temporary/CTestCostData.txt
 # A sanitizer's report fails the test: halt_on_error is UBSan's default here
 # (-fno-sanitize-recover) and ASan's.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:malloc_context_size=30:fast_unwind_on_malloc=0} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}
 ctest -j "$(nproc)" --output-on-failure "${label[@]}"

@@ -196,7 +196,7 @@ double count_of(const Cursor& c, const std::vector<std::string>& words, std::siz
 }
 
 struct Cells {
-  std::vector<std::vector<std::int64_t>> cells;
+  std::vector<std::vector<double>> cells;  // point ids as read: checked before narrowing
 };
 
 // A cell section: 4.x "KEY n size" then size values (count, ids ...); 5.x "KEY n+1 size" then
@@ -401,8 +401,8 @@ SurfaceMesh read_legacy_surface(const fs::path& path) {
                    v);
       out.points(k, i) = v * scale;
     }
-  auto id = [&](std::int64_t v, std::size_t cell) {
-    if (v < 0 || v >= n_points)
+  auto id = [&](double v, std::size_t cell) {
+    if (!(v >= 0 && v < static_cast<double>(n_points)) || v != std::floor(v))
       fail_input("{}: cell {} refers to point {}, but there are {} points", path.string(), cell, v,
                  n_points);
     return static_cast<int>(v);

@@ -27,6 +27,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string_view>
 
@@ -354,6 +355,14 @@ void check_xml_claims(const fs::path& path) {
       const std::string_view tag = view.substr(open, close - open);
       const std::string format = attribute(tag, "format").value_or("ascii");
       const std::string name = attribute(tag, "Name").value_or("?");
+      // VTK 9.1 dereferences the null array it makes of an unknown type.
+      static const std::set<std::string> kTypes = {"Int8",    "UInt8",   "Int16", "UInt16",
+                                                   "Int32",   "UInt32",  "Int64", "UInt64",
+                                                   "Float32", "Float64", "String"};
+      const std::string type = attribute(tag, "type").value_or("");
+      if (!kTypes.count(type))
+        fail_input("{}: data array '{}' has type '{}', expected one of VTK's: {}", path.string(),
+                   name, type, fmt::join(kTypes, ", "));
       if (format == "binary" && tag.back() != '/') {
         const std::size_t end = view.find('<', close);
         const std::string_view text =
