@@ -34,6 +34,7 @@ find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
 find_package(ZLIB REQUIRED)
+find_package(EXPAT REQUIRED)
 find_package(GTest REQUIRED)
 
 add_compile_options(-Wall -Wextra)

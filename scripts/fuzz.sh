@@ -41,7 +41,6 @@ run_one() {
   local code=0
   # detect_leaks: readers must not leak on refusal either. ASan's options: a fault aborts.
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    LSAN_OPTIONS=suppressions="$root/tests/fuzz/lsan.supp" \
     "$dir/tests/fuzz/fuzz_$h" "${budget[@]}" -timeout="${FUZZ_TIMEOUT:-10}" \
     -malloc_limit_mb="${FUZZ_MALLOC_MB:-2048}" -rss_limit_mb=4096 \
     -dict="$root/tests/fuzz/dict/$(dict_of "$h").dict" -artifact_prefix="$crashes/" \

@@ -12,7 +12,7 @@ packages=(
   libvtk9-dev
   libnifti2-dev
   libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
-  libgtest-dev zlib1g-dev
+  libgtest-dev zlib1g-dev libexpat1-dev
   libnlopt-dev libnlopt-cxx-dev gnuplot-nox
   slurm-wlm munge
   clang libclang-rt-14-dev   # libFuzzer (scripts/fuzz.sh)

@@ -19,5 +19,4 @@ mkdir -p Testing/Temporary
 # A sanitizer's report fails the test: halt_on_error is UBSan's default here
 # (-fno-sanitize-recover) and ASan's.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
-export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/fuzz/lsan.supp}
 ctest -j "$(nproc)" --output-on-failure "${label[@]}"

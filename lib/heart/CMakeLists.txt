@@ -12,11 +12,13 @@ add_library(heart_io STATIC
   io/legacy_vtk.cpp
   io/parameters.cpp
   io/vtk_files.cpp
+  io/vtk_xml.cpp
   io/yaml_files.cpp
   mesh/mesh.cpp
 )
 target_include_directories(heart_io PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/lib>)
 target_link_libraries(heart_io PUBLIC Eigen3::Eigen ${VTK_LIBRARIES} NIFTI::niftiio ZLIB::ZLIB
+                      EXPAT::EXPAT
                       yaml-cpp spdlog::spdlog fmt::fmt)
 vtk_module_autoinit(TARGETS heart_io MODULES ${VTK_LIBRARIES})
 

@@ -125,7 +125,7 @@ TEST(HostileInput, VtkHeadersClaimingTooMuchAreRefused) {
   const auto many = write(d / "many.vtu", tet_vtu(kUnitTet, "0 1 2 3", "1000000000000"));
   expect_refused([&] { io::read_tet_mesh(many); }, many, "NumberOfPoints claims");
   const auto small = write(d / "small.vtu", tet_vtu(kUnitTet, "0 1 2 3", "40000000"));
-  expect_refused([&] { io::read_tet_mesh(small); }, small, "can hold");
+  expect_refused([&] { io::read_tet_mesh(small); }, small, "its text holds fewer");
   const auto legacy = write(d / "legacy.vtk",
                             "# vtk DataFile Version 4.2\nx\nASCII\nDATASET POLYDATA\n"
                             "POINTS 1000000000000 float\n0 0 0\n");

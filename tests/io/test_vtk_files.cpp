@@ -1,5 +1,17 @@
 #include <gtest/gtest.h>
 
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkIntArray.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkStringArray.h>
+#include <vtkUnstructuredGrid.h>
+#include <vtkXMLUnstructuredGridWriter.h>
+
+#include <array>
 #include <fstream>
 
 #include "heart/core/error.h"
@@ -8,6 +20,7 @@
 #include "support/test_support.h"
 
 using namespace heart;
+namespace fs = std::filesystem;
 
 namespace {
 TetMesh one_tet() {
@@ -103,4 +116,70 @@ TEST(VtkFiles, PvdRoundTrip) {
   EXPECT_DOUBLE_EQ(e[1].time_s, 0.031);
   EXPECT_EQ(e[1].file, dir / "f" / "b.vtu");
   EXPECT_NE(test::read_text(dir / "s.pvd").find("file=\"f/b.vtu\""), std::string::npos);
+}
+
+// The XML reader is our own (heart/io/vtk_xml.h): every encoding VTK's own writer makes reads
+// back the same, including VTK's FieldData strings (length_unit in metres here).
+TEST(VtkFiles, EveryEncodingVtkWritesIsRead) {
+  const fs::path d = test::temp_dir();
+  vtkNew<vtkPoints> pts;
+  pts->SetDataTypeToFloat();
+  for (const auto& p : {std::array<double, 3>{0, 0, 0},
+                        {0.002, 0, 0},
+                        {0, 0.002, 0},
+                        {0, 0, 0.002},
+                        {0.002, 0.002, 0.002}})
+    pts->InsertNextPoint(p.data());
+  vtkNew<vtkUnstructuredGrid> ug;
+  ug->SetPoints(pts);
+  const vtkIdType a[4] = {0, 1, 2, 3}, b[4] = {1, 4, 2, 3};
+  ug->InsertNextCell(VTK_TETRA, 4, a);
+  ug->InsertNextCell(VTK_TETRA, 4, b);
+  vtkNew<vtkIntArray> region;
+  region->SetName("region");
+  region->InsertNextValue(3);
+  region->InsertNextValue(-4);
+  ug->GetCellData()->AddArray(region);
+  vtkNew<vtkDoubleArray> fibre;
+  fibre->SetName("fibre");
+  fibre->SetNumberOfComponents(3);
+  for (int p = 0; p < 5; ++p) fibre->InsertNextTuple3(p, 0.5, -1e-300);
+  ug->GetPointData()->AddArray(fibre);
+  vtkNew<vtkStringArray> unit;
+  unit->SetName("length_unit");
+  unit->InsertNextValue("m");
+  ug->GetFieldData()->AddArray(unit);
+
+  int variant = 0;
+  for (int mode : {0, 1, 2})  // ascii, binary (base64 inline), appended
+    for (bool zlib : {false, true})
+      for (bool wide : {false, true})          // UInt32 or UInt64 headers
+        for (bool big : {false, true})         // byte order
+          for (bool encode : {false, true}) {  // appended: raw or base64
+            if ((mode != 2 && encode) || (mode == 0 && (zlib || wide || big))) continue;
+            const fs::path path = d / fmt::format("v{}.vtu", variant++);
+            vtkNew<vtkXMLUnstructuredGridWriter> w;
+            w->SetInputData(ug);
+            w->SetFileName(path.c_str());
+            if (mode == 0) w->SetDataModeToAscii();
+            if (mode == 1) w->SetDataModeToBinary();
+            if (mode == 2) w->SetDataModeToAppended();
+            w->SetEncodeAppendedData(encode);
+            if (zlib)
+              w->SetCompressorTypeToZLib();
+            else
+              w->SetCompressorTypeToNone();
+            w->SetBlockSize(64);  // several blocks per array
+            if (wide) w->SetHeaderTypeToUInt64();
+            if (big) w->SetByteOrderToBigEndian();
+            ASSERT_EQ(w->Write(), 1);
+            const TetMesh m = io::read_tet_mesh(path);
+            ASSERT_EQ(m.points.cols(), 5) << path;
+            EXPECT_NEAR(m.points(0, 4), 0.002, 1e-9) << path << ": metres, from length_unit";
+            EXPECT_EQ(m.tets, (std::vector<Tetrahedron>{{0, 1, 2, 3}, {1, 4, 2, 3}})) << path;
+            EXPECT_EQ(m.cell_data.at("region").values, (std::vector<double>{3, -4})) << path;
+            EXPECT_EQ(m.point_data.at("fibre").values[12], 4) << path;
+            EXPECT_EQ(m.point_data.at("fibre").values[14], -1e-300) << path;
+          }
+  EXPECT_EQ(variant, 25);  // 1 ascii, 8 binary, 16 appended
 }

@@ -236,22 +236,24 @@ std::vector<ObservationKey> with_volume_summaries(std::vector<ObservationKey> ke
 }
 
 Study next_study(const std::filesystem::path& previous, const io::ParameterSchema& schema) {
-  const Study prev = read_study(previous, schema);
-  const auto path = previous / "update.yaml";
-  if (!std::filesystem::exists(path))
-    fail_input("{}: missing; run heart-ut update on {} first", path.string(), previous.string());
-  const YAML::Node root = io::load_yaml_file(path);
-  Eigen::VectorXd sd(static_cast<Eigen::Index>(prev.space.size()));
-  Eigen::VectorXd theta(sd.size());
-  for (std::size_t i = 0; i < prev.space.size(); ++i) {
-    const std::string& key = prev.space[i].key;
-    if (!root["sd_next"][key] || !root["theta_new"][key])
-      fail_input("{}: no sd_next or theta_new for {}", path.string(), key);
-    sd[static_cast<Eigen::Index>(i)] = root["sd_next"][key].as<double>();
-    theta[static_cast<Eigen::Index>(i)] = root["theta_new"][key].as<double>();
-  }
-  const io::Parameters base = prev.space.apply(prev.base, theta);
-  return sigma_design(prev.space, base, sd, prev.ut, prev.iteration + 1);
+  return io::with_yaml_errors((previous / "update.yaml").string(), [&] {
+    const Study prev = read_study(previous, schema);
+    const auto path = previous / "update.yaml";
+    if (!std::filesystem::exists(path))
+      fail_input("{}: missing; run heart-ut update on {} first", path.string(), previous.string());
+    const YAML::Node root = io::load_yaml_file(path);
+    Eigen::VectorXd sd(static_cast<Eigen::Index>(prev.space.size()));
+    Eigen::VectorXd theta(sd.size());
+    for (std::size_t i = 0; i < prev.space.size(); ++i) {
+      const std::string& key = prev.space[i].key;
+      if (!root["sd_next"][key] || !root["theta_new"][key])
+        fail_input("{}: no sd_next or theta_new for {}", path.string(), key);
+      sd[static_cast<Eigen::Index>(i)] = root["sd_next"][key].as<double>();
+      theta[static_cast<Eigen::Index>(i)] = root["theta_new"][key].as<double>();
+    }
+    const io::Parameters base = prev.space.apply(prev.base, theta);
+    return sigma_design(prev.space, base, sd, prev.ut, prev.iteration + 1);
+  });
 }
 
 }  // namespace heart::calibrate

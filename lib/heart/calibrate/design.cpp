@@ -163,50 +163,52 @@ void write_study(const Study& s, const std::filesystem::path& folder, cli::Outpu
 }
 
 Study read_study(const std::filesystem::path& folder, const io::ParameterSchema& schema) {
-  const auto yaml_path = folder / "design.yaml";
-  Study s(schema);
-  s.space = read_space(yaml_path, schema, true);
-  const YAML::Node root = io::load_yaml_file(yaml_path);
-  if (!root["kind"]) fail_input("{}: no 'kind'", yaml_path.string());
-  s.kind = root["kind"].as<std::string>();
-  if (s.kind != "oat" && s.kind != "grid" && s.kind != "sigma")
-    fail_input("{}: kind '{}' (expected oat, grid or sigma)", yaml_path.string(), s.kind);
-  if (s.kind == "sigma") {
-    const YAML::Node ut = root["ut"];
-    if (!ut || !ut["alpha"] || !ut["beta"] || !ut["kappa"])
-      fail_input("{}: a sigma design needs ut: {{alpha, beta, kappa}}", yaml_path.string());
-    s.ut = {ut["alpha"].as<double>(), ut["beta"].as<double>(), ut["kappa"].as<double>()};
-    s.iteration = root["iteration"] ? root["iteration"].as<int>() : 1;
-    s.sd.resize(static_cast<Eigen::Index>(s.space.size()));
-    for (std::size_t i = 0; i < s.space.size(); ++i) {
-      const YAML::Node sd = root["parameters"][s.space[i].key]["sd"];
-      if (!sd) fail_input("{}: {} has no sd", yaml_path.string(), s.space[i].key);
-      s.sd[static_cast<Eigen::Index>(i)] = sd.as<double>();
+  return io::with_yaml_errors((folder / "design.yaml").string(), [&] {
+    const auto yaml_path = folder / "design.yaml";
+    Study s(schema);
+    s.space = read_space(yaml_path, schema, true);
+    const YAML::Node root = io::load_yaml_file(yaml_path);
+    if (!root["kind"]) fail_input("{}: no 'kind'", yaml_path.string());
+    s.kind = root["kind"].as<std::string>();
+    if (s.kind != "oat" && s.kind != "grid" && s.kind != "sigma")
+      fail_input("{}: kind '{}' (expected oat, grid or sigma)", yaml_path.string(), s.kind);
+    if (s.kind == "sigma") {
+      const YAML::Node ut = root["ut"];
+      if (!ut || !ut["alpha"] || !ut["beta"] || !ut["kappa"])
+        fail_input("{}: a sigma design needs ut: {{alpha, beta, kappa}}", yaml_path.string());
+      s.ut = {ut["alpha"].as<double>(), ut["beta"].as<double>(), ut["kappa"].as<double>()};
+      s.iteration = root["iteration"] ? root["iteration"].as<int>() : 1;
+      s.sd.resize(static_cast<Eigen::Index>(s.space.size()));
+      for (std::size_t i = 0; i < s.space.size(); ++i) {
+        const YAML::Node sd = root["parameters"][s.space[i].key]["sd"];
+        if (!sd) fail_input("{}: {} has no sd", yaml_path.string(), s.space[i].key);
+        s.sd[static_cast<Eigen::Index>(i)] = sd.as<double>();
+      }
     }
-  }
-  s.base = io::read_parameters(folder / "base.yaml", schema);
-  const io::Table t = io::read_csv(folder / "design.csv");
-  const auto ids = t.numbers("run");
-  const auto& kinds = t.text("kind");
-  const auto& varied = t.text("varied");
-  std::vector<std::vector<double>> cols;
-  for (std::size_t i = 0; i < s.space.size(); ++i)
-    cols.push_back(t.numbers(column_name(s.space[i])));
-  for (std::size_t j = 0; j < ids.size(); ++j) {
-    if (ids[j] != static_cast<double>(j))
-      fail_input("{}: row {} has run {} (expected {})", t.source(), j + 1, ids[j], j);
-    DesignRun r;
-    r.kind = kinds[j];
+    s.base = io::read_parameters(folder / "base.yaml", schema);
+    const io::Table t = io::read_csv(folder / "design.csv");
+    const auto ids = t.numbers("run");
+    const auto& kinds = t.text("kind");
+    const auto& varied = t.text("varied");
+    std::vector<std::vector<double>> cols;
     for (std::size_t i = 0; i < s.space.size(); ++i)
-      if (varied[j] == s.space[i].key) r.varied = static_cast<int>(i);
-    r.theta.resize(static_cast<Eigen::Index>(s.space.size()));
-    for (std::size_t i = 0; i < s.space.size(); ++i)
-      r.theta[static_cast<Eigen::Index>(i)] =
-          s.space[i].to_theta(cols[i][j] * units::parse_unit(s.space[i].unit).to_si);
-    s.runs.push_back(r);
-  }
-  if (s.runs.empty()) fail_input("{}: no runs", t.source());
-  return s;
+      cols.push_back(t.numbers(column_name(s.space[i])));
+    for (std::size_t j = 0; j < ids.size(); ++j) {
+      if (ids[j] != static_cast<double>(j))
+        fail_input("{}: row {} has run {} (expected {})", t.source(), j + 1, ids[j], j);
+      DesignRun r;
+      r.kind = kinds[j];
+      for (std::size_t i = 0; i < s.space.size(); ++i)
+        if (varied[j] == s.space[i].key) r.varied = static_cast<int>(i);
+      r.theta.resize(static_cast<Eigen::Index>(s.space.size()));
+      for (std::size_t i = 0; i < s.space.size(); ++i)
+        r.theta[static_cast<Eigen::Index>(i)] =
+            s.space[i].to_theta(cols[i][j] * units::parse_unit(s.space[i].unit).to_si);
+      s.runs.push_back(r);
+    }
+    if (s.runs.empty()) fail_input("{}: no runs", t.source());
+    return s;
+  });
 }
 
 }  // namespace heart::calibrate

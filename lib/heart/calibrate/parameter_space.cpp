@@ -129,73 +129,76 @@ ParameterSpace space_with_all_ranges(const io::ParameterSchema& schema) {
 
 ParameterSpace read_space(const std::filesystem::path& path, const io::ParameterSchema& schema,
                           bool study) {
-  const std::string src = path.string();
-  const YAML::Node root = io::load_yaml_file(path);
-  if (!root.IsMap() || !root["parameters"] || !root["parameters"].IsMap())
-    fail_input("{}: expected a map 'parameters:' of schema keys", src);
-  for (const auto& kv : root) {
-    const std::string k = kv.first.as<std::string>();
-    if (k != "parameters" && !(study && (k == "kind" || k == "ut" || k == "iteration")))
-      fail_input("{}:{}: unknown key '{}' (expected 'parameters')", src, kv.first.Mark().line + 1,
-                 k);
-  }
-  std::vector<VariedParameter> out;
-  for (const auto& kv : root["parameters"]) {
-    const std::string key = kv.first.as<std::string>();
-    const std::string where = fmt::format("{}:{}: ", src, kv.first.Mark().line + 1);
-    for (const auto& v : out)
-      if (v.key == key) fail_input("{}parameter '{}' is named twice", where, key);
-    VariedParameter v = from_spec(spec_for(key, schema, where));
-    const YAML::Node& node = kv.second;
-    if (!node.IsNull() && !node.IsMap())
-      fail_input("{}parameter '{}': expected a map with range, levels, transform", where, key);
-    bool transform_given = false;
-    if (node.IsMap()) {
-      for (const auto& field : node) {
-        const std::string name = field.first.as<std::string>();
-        const std::string at = fmt::format("{}:{}: ", src, field.first.Mark().line + 1);
-        const YAML::Node& value = field.second;
-        if (name == "range") {
-          if (!value.IsSequence() || value.size() != 2)
-            fail_input("{}{}.range: expected [lo, hi] with units", at, key);
-          double r[2];
-          for (int k = 0; k < 2; ++k) {
-            try {
-              r[k] = units::parse_quantity(value[k].as<std::string>(), v.unit);
-            } catch (const std::exception& e) {
-              fail_input("{}{}.range: {}", at, key, e.what());
+  return io::with_yaml_errors(path.string(), [&] {
+    const std::string src = path.string();
+    const YAML::Node root = io::load_yaml_file(path);
+    if (!root.IsMap() || !root["parameters"] || !root["parameters"].IsMap())
+      fail_input("{}: expected a map 'parameters:' of schema keys", src);
+    for (const auto& kv : root) {
+      const std::string k = kv.first.as<std::string>();
+      if (k != "parameters" && !(study && (k == "kind" || k == "ut" || k == "iteration")))
+        fail_input("{}:{}: unknown key '{}' (expected 'parameters')", src, kv.first.Mark().line + 1,
+                   k);
+    }
+    std::vector<VariedParameter> out;
+    for (const auto& kv : root["parameters"]) {
+      const std::string key = kv.first.as<std::string>();
+      const std::string where = fmt::format("{}:{}: ", src, kv.first.Mark().line + 1);
+      for (const auto& v : out)
+        if (v.key == key) fail_input("{}parameter '{}' is named twice", where, key);
+      VariedParameter v = from_spec(spec_for(key, schema, where));
+      const YAML::Node& node = kv.second;
+      if (!node.IsNull() && !node.IsMap())
+        fail_input("{}parameter '{}': expected a map with range, levels, transform", where, key);
+      bool transform_given = false;
+      if (node.IsMap()) {
+        for (const auto& field : node) {
+          const std::string name = field.first.as<std::string>();
+          const std::string at = fmt::format("{}:{}: ", src, field.first.Mark().line + 1);
+          const YAML::Node& value = field.second;
+          if (name == "range") {
+            if (!value.IsSequence() || value.size() != 2)
+              fail_input("{}{}.range: expected [lo, hi] with units", at, key);
+            double r[2];
+            for (int k = 0; k < 2; ++k) {
+              try {
+                r[k] = units::parse_quantity(value[k].as<std::string>(), v.unit);
+              } catch (const std::exception& e) {
+                fail_input("{}{}.range: {}", at, key, e.what());
+              }
             }
+            v.lo = r[0];
+            v.hi = r[1];
+          } else if (name == "levels") {
+            try {
+              v.levels = value.as<int>();
+            } catch (const YAML::Exception&) {
+              fail_input("{}{}.levels: expected a whole number", at, key);
+            }
+            if (v.levels < 2 || v.levels > 1000)
+              fail_input("{}{}.levels: {} (expected 2 to 1000)", at, key, v.levels);
+          } else if (name == "transform") {
+            const std::string t = value.as<std::string>();
+            if (t == "log")
+              v.transform = Transform::log;
+            else if (t == "linear")
+              v.transform = Transform::linear;
+            else
+              fail_input("{}{}.transform: '{}' (expected log or linear)", at, key, t);
+            transform_given = true;
+          } else if (!(study && name == "sd")) {
+            fail_input("{}{}: unknown field '{}' (expected range, levels, transform)", at, key,
+                       name);
           }
-          v.lo = r[0];
-          v.hi = r[1];
-        } else if (name == "levels") {
-          try {
-            v.levels = value.as<int>();
-          } catch (const YAML::Exception&) {
-            fail_input("{}{}.levels: expected a whole number", at, key);
-          }
-          if (v.levels < 2 || v.levels > 1000)
-            fail_input("{}{}.levels: {} (expected 2 to 1000)", at, key, v.levels);
-        } else if (name == "transform") {
-          const std::string t = value.as<std::string>();
-          if (t == "log")
-            v.transform = Transform::log;
-          else if (t == "linear")
-            v.transform = Transform::linear;
-          else
-            fail_input("{}{}.transform: '{}' (expected log or linear)", at, key, t);
-          transform_given = true;
-        } else if (!(study && name == "sd")) {
-          fail_input("{}{}: unknown field '{}' (expected range, levels, transform)", at, key, name);
         }
       }
+      if (!transform_given) v.transform = v.lo > 0 ? Transform::log : Transform::linear;
+      check_range(v, where);
+      out.push_back(v);
     }
-    if (!transform_given) v.transform = v.lo > 0 ? Transform::log : Transform::linear;
-    check_range(v, where);
-    out.push_back(v);
-  }
-  if (out.empty()) fail_input("{}: 'parameters' is empty", src);
-  return ParameterSpace(std::move(out));
+    if (out.empty()) fail_input("{}: 'parameters' is empty", src);
+    return ParameterSpace(std::move(out));
+  });
 }
 
 }  // namespace heart::calibrate

@@ -83,11 +83,7 @@ Parameters parameters_from(const YAML::Node& root, const std::string& source,
   Parameters params(schema);
   if (root.IsNull()) return params;
   if (!root.IsMap()) fail_input("{}: expected a map of parameters at the top level", source);
-  try {
-    flatten(root, "", source, params);
-  } catch (const YAML::Exception& e) {  // a key that is not a scalar, say
-    fail_input("{}:{}: {}", source, e.mark.line + 1, e.msg);
-  }
+  with_yaml_errors(source, [&] { flatten(root, "", source, params); });
   return params;
 }
 

@@ -7,7 +7,6 @@
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
-#include <vtkIdList.h>
 #include <vtkIntArray.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -16,10 +15,9 @@
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
-#include <vtkXMLUnstructuredGridReader.h>
 #include <vtkXMLUnstructuredGridWriter.h>
+#include <zlib.h>
 #include <Eigen/Geometry>
 
 #include <cctype>
@@ -36,6 +34,7 @@
 #include "heart/io/files.h"
 #include "heart/io/input_limits.h"
 #include "heart/io/legacy_vtk.h"
+#include "heart/io/vtk_xml.h"
 
 namespace heart::io {
 namespace fs = std::filesystem;
@@ -67,41 +66,6 @@ class VtkMessages {
   std::string error_;
 };
 
-// Length unit of the points: FieldData length_unit if present, mm otherwise (the contract).
-double length_scale(vtkFieldData* fd, const fs::path& path) {
-  if (!fd) return units::mm;
-  auto* unit = vtkStringArray::SafeDownCast(fd->GetAbstractArray("length_unit"));
-  if (!unit || unit->GetNumberOfValues() == 0) return units::mm;
-  const std::string u = unit->GetValue(0);
-  if (u == "mm") return units::mm;
-  if (u == "m") return units::m;
-  fail_input("{}: FieldData length_unit is '{}', expected 'mm' or 'm'", path.string(), u);
-}
-
-Points to_points(vtkPoints* pts, double scale, const fs::path& path) {
-  const vtkIdType n = pts ? pts->GetNumberOfPoints() : 0;
-  Points out(3, n);
-  for (vtkIdType i = 0; i < n; ++i) {
-    double p[3];
-    pts->GetPoint(i, p);
-    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
-      fail_input("{}: point {} is ({}, {}, {}), expected finite coordinates", path.string(), i,
-                 p[0], p[1], p[2]);
-    out.col(i) = Eigen::Vector3d(p[0], p[1], p[2]) * scale;
-  }
-  return out;
-}
-
-// A cell's point id, in range before it is narrowed to int.
-int point_id(vtkIdList* ids, vtkIdType k, vtkIdType n_points, vtkIdType cell,
-             const fs::path& path) {
-  const vtkIdType v = ids->GetId(k);
-  if (v < 0 || v >= n_points)
-    fail_input("{}: cell {} refers to point {}, but there are {} points", path.string(), cell, v,
-               n_points);
-  return static_cast<int>(v);
-}
-
 vtkSmartPointer<vtkPoints> from_points(const Points& pts) {
   auto out = vtkSmartPointer<vtkPoints>::New();
   out->SetDataTypeToDouble();
@@ -109,28 +73,6 @@ vtkSmartPointer<vtkPoints> from_points(const Points& pts) {
   for (Eigen::Index i = 0; i < pts.cols(); ++i) {
     const Eigen::Vector3d p = pts.col(i) / units::mm;
     out->SetPoint(i, p.data());
-  }
-  return out;
-}
-
-// Arrays of a point or cell data set; `keep` maps the output tuples to input tuples.
-ArrayMap to_arrays(vtkDataSetAttributes* attrs, const std::vector<vtkIdType>* keep = nullptr) {
-  ArrayMap out;
-  if (!attrs) return out;
-  for (int a = 0; a < attrs->GetNumberOfArrays(); ++a) {
-    vtkDataArray* arr = attrs->GetArray(a);
-    if (!arr || !arr->GetName()) continue;
-    DataArray d;
-    d.components = arr->GetNumberOfComponents();
-    d.integer = arr->GetDataType() != VTK_FLOAT && arr->GetDataType() != VTK_DOUBLE;
-    const vtkIdType n = keep ? static_cast<vtkIdType>(keep->size()) : arr->GetNumberOfTuples();
-    d.values.resize(static_cast<std::size_t>(n) * d.components);
-    for (vtkIdType t = 0; t < n; ++t) {
-      const vtkIdType src = keep ? (*keep)[t] : t;
-      for (int c = 0; c < d.components; ++c)
-        d.values[t * d.components + c] = arr->GetComponent(src, c);
-    }
-    out[arr->GetName()] = std::move(d);
   }
   return out;
 }
@@ -164,11 +106,6 @@ void add_field_data(vtkDataObject* obj) {
   add("heartcal_version", "1");
 }
 
-// ---------------------------------------------------------------- claims before allocation
-// VTK's readers allocate what a header claims before they read the data, so every count a
-// header names is checked first: against the limits, and against what the file's bytes can
-// hold (at least one byte per value, deflated at most kMaxDeflateRatio to one in XML files).
-
 // The value of attribute `name` in a tag's attribute text (`name = "value"` or with single
 // quotes); nullopt when absent. Written by hand: std::regex recurses once per character and
 // overflows the stack on a long attribute.
@@ -187,272 +124,6 @@ std::optional<std::string> attribute(std::string_view attrs, std::string_view na
     return std::string(attrs.substr(q + 1, end - q - 1));
   }
   return std::nullopt;
-}
-
-// Base64 of VTK's binary data, decoded up to `bytes` bytes (fewer if the text ends first).
-std::string base64_prefix(std::string_view text, std::size_t bytes) {
-  auto value = [](char c) -> int {
-    if (c >= 'A' && c <= 'Z') return c - 'A';
-    if (c >= 'a' && c <= 'z') return c - 'a' + 26;
-    if (c >= '0' && c <= '9') return c - '0' + 52;
-    return c == '+' ? 62 : c == '/' ? 63 : -1;
-  };
-  std::string out;
-  unsigned buffer = 0;
-  int bits = 0;
-  for (char c : text) {
-    if (out.size() >= bytes || c == '=' || c == '<') break;
-    const int v = value(c);
-    if (v < 0) continue;  // white space
-    buffer = (buffer << 6) | static_cast<unsigned>(v);
-    bits += 6;
-    if (bits >= 8) {
-      bits -= 8;
-      out += static_cast<char>((buffer >> bits) & 0xff);
-    }
-  }
-  return out;
-}
-
-// The VTK XML part of a file: its counts against the limits and the file's size, and the
-// header of every binary or appended data array (its byte count, or the block table of
-// zlib-compressed data) against the bytes that follow it, since VTK allocates what those
-// headers say before it reads.
-void check_xml_claims(const fs::path& path) {
-  const auto& limits = input_limits();
-  const double bytes = static_cast<double>(file_bytes(path));
-  const double most_values = kMaxDeflateRatio * bytes + 1024;
-  std::ifstream in = open_input(path, true);
-  // The XML up to the appended data (where binary follows), read in chunks.
-  std::string xml, chunk(1 << 16, '\0');
-  std::size_t appended = std::string::npos;
-  while (in && appended == std::string::npos) {
-    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
-    const std::size_t from = xml.size() > 16 ? xml.size() - 16 : 0;
-    xml.append(chunk.data(), static_cast<std::size_t>(in.gcount()));
-    appended = xml.find("<AppendedData", from);
-    if (static_cast<double>(xml.size()) > limits.text_bytes) check_text_size(path);
-  }
-  std::size_t data_start = std::string::npos;  // the byte after the appended data's '_'
-  bool appended_base64 = false;
-  if (appended != std::string::npos) {
-    const std::size_t close = xml.find('>', appended);
-    if (close != std::string::npos) {
-      appended_base64 =
-          attribute(std::string_view(xml).substr(appended, close - appended), "encoding")
-              .value_or("raw") == "base64";
-      xml.resize(std::min(xml.size(), close + 1));
-      in.clear();
-      in.seekg(static_cast<std::streamoff>(close + 1));
-      for (char c; in.get(c);)
-        if (c == '_') {
-          data_start = static_cast<std::size_t>(in.tellg());
-          break;
-        } else if (!std::isspace(static_cast<unsigned char>(c))) {
-          break;
-        }
-    }
-  }
-  const std::string_view view(xml);
-
-  struct Claim {
-    const char* attribute;
-    double limit;
-    const char* key;
-    double values_each;  // values the file must hold per unit claimed
-  };
-  const Claim claims[] = {
-      {"NumberOfPoints", limits.points, "points", 3},
-      {"NumberOfCells", limits.cells, "cells", 1},
-      {"NumberOfVerts", limits.cells, "cells", 1},
-      {"NumberOfLines", limits.cells, "cells", 1},
-      {"NumberOfStrips", limits.cells, "cells", 1},
-      {"NumberOfPolys", limits.cells, "cells", 1},
-      {"NumberOfComponents", limits.components, "components", 0},
-      {"NumberOfTuples", std::max(limits.points, limits.cells), "points", 1},
-  };
-  double points = 0;
-  for (std::size_t open = view.find('<'); open != std::string_view::npos;
-       open = view.find('<', open + 1)) {
-    const std::size_t close = view.find('>', open);
-    if (close == std::string_view::npos) break;
-    const std::string_view tag = view.substr(open, close - open);
-    for (const Claim& c : claims) {
-      const auto value = attribute(tag, c.attribute);
-      if (!value) continue;
-      char* end = nullptr;
-      const double n = value->empty() ? -1 : std::strtod(value->c_str(), &end);
-      check_count(path, c.attribute, end && *end == '\0' ? n : -1, c.limit, c.key);
-      if (c.values_each > 0 && n * c.values_each > most_values)
-        fail_input("{}: {} claims {:.0f}, more than its {:.0f} bytes can hold", path.string(),
-                   c.attribute, n, bytes);
-      if (std::string_view(c.attribute) == "NumberOfPoints") points += n;
-    }
-  }
-  check_count(path, "the points of all pieces", points, limits.points, "points");
-
-  // The data arrays' headers.
-  const std::size_t file_tag = view.find("<VTKFile");
-  const std::string_view head =
-      file_tag == std::string_view::npos ? std::string_view() : view.substr(file_tag, 512);
-  const std::size_t word = attribute(head, "header_type").value_or("UInt32") == "UInt64" ? 8 : 4;
-  const bool big_endian = attribute(head, "byte_order").value_or("") == "BigEndian";
-  const bool compressed = attribute(head, "compressor").has_value();
-  auto word_at = [&](const std::string& raw, std::size_t k) {
-    std::uint64_t v = 0;
-    for (std::size_t b = 0; b < word; ++b) {
-      const auto byte = static_cast<unsigned char>(raw[k * word + (big_endian ? b : word - 1 - b)]);
-      v = (v << 8) | byte;
-    }
-    return static_cast<double>(v);
-  };
-  // A header read by `fetch(n)` (the first n bytes of the array's data), with `left` bytes of
-  // data after its start.
-  auto check_header = [&](const std::string& name, auto&& fetch, double left) {
-    if (!compressed) {
-      const std::string raw = fetch(word);
-      if (raw.size() < word) return;  // VTK reports the short read
-      if (word_at(raw, 0) > left)
-        fail_input("{}: data array '{}' claims {:.0f} bytes, {:.0f} follow", path.string(), name,
-                   word_at(raw, 0), left);
-      return;
-    }
-    std::string raw = fetch(3 * word);
-    if (raw.size() < 3 * word) return;
-    const double blocks = word_at(raw, 0), block = word_at(raw, 1), last = word_at(raw, 2);
-    if (blocks * word > left)
-      fail_input("{}: data array '{}' claims {:.0f} compressed blocks, {:.0f} bytes follow",
-                 path.string(), name, blocks, left);
-    // VTK allocates a block's buffer before it reads any: the nominal block size too must be
-    // what zlib could make of the bytes that follow.
-    check_inflation(path, fmt::format("the block size of data array '{}'", name), block, left);
-    if (last > block)
-      fail_input(
-          "{}: data array '{}': last block of {:.0f} bytes, larger than the block size "
-          "{:.0f}",
-          path.string(), name, last, block);
-    raw = fetch((3 + static_cast<std::size_t>(blocks)) * word);
-    if (raw.size() < (3 + blocks) * word) return;
-    double stored = 0;
-    for (std::size_t b = 0; b < static_cast<std::size_t>(blocks); ++b) {
-      const double packed = word_at(raw, 3 + b);
-      stored += packed;
-      // Every block inflates to `block` bytes, the last to `last` if that is not 0: no more
-      // than zlib makes of the block's bytes.
-      const bool final = b + 1 == static_cast<std::size_t>(blocks);
-      check_inflation(path, fmt::format("block {} of data array '{}'", b, name),
-                      final && last > 0 ? last : block, packed);
-    }
-    if (stored > left)
-      fail_input("{}: data array '{}' claims {:.0f} compressed bytes, {:.0f} follow", path.string(),
-                 name, stored, left);
-  };
-  for (const char* element : {"<DataArray", "<Array"}) {
-    for (std::size_t open = view.find(element); open != std::string_view::npos;
-         open = view.find(element, open + 1)) {
-      const std::size_t close = view.find('>', open);
-      if (close == std::string_view::npos) break;
-      const std::string_view tag = view.substr(open, close - open);
-      const std::string format = attribute(tag, "format").value_or("ascii");
-      const std::string name = attribute(tag, "Name").value_or("?");
-      // VTK 9.1 dereferences the null array it makes of an unknown type.
-      static const std::set<std::string> kTypes = {"Int8",    "UInt8",   "Int16", "UInt16",
-                                                   "Int32",   "UInt32",  "Int64", "UInt64",
-                                                   "Float32", "Float64", "String"};
-      const std::string type = attribute(tag, "type").value_or("");
-      if (!kTypes.count(type))
-        fail_input("{}: data array '{}' has type '{}', expected one of VTK's: {}", path.string(),
-                   name, type, fmt::join(kTypes, ", "));
-      if (format == "binary" && tag.back() != '/') {
-        const std::size_t end = view.find('<', close);
-        const std::string_view text =
-            view.substr(close + 1, (end == std::string_view::npos ? view.size() : end) - close - 1);
-        check_header(
-            name, [&](std::size_t n) { return base64_prefix(text, n); },
-            static_cast<double>(text.size()) * 3 / 4);
-      } else if (format == "appended" && data_start != std::string::npos) {
-        const auto offset = attribute(tag, "offset");
-        char* end = nullptr;
-        const double at = offset ? std::strtod(offset->c_str(), &end) : -1;
-        if (!offset || !end || *end != '\0' || !(at >= 0) ||
-            at + static_cast<double>(data_start) > bytes)
-          fail_input("{}: data array '{}' has offset '{}', outside the appended data",
-                     path.string(), name, offset.value_or(""));
-        const double left = appended_base64 ? (bytes - static_cast<double>(data_start) - at) * 3 / 4
-                                            : bytes - static_cast<double>(data_start) - at;
-        check_header(
-            name,
-            [&](std::size_t n) {
-              std::string raw(appended_base64 ? (n + 2) / 3 * 4 + 8 : n, '\0');
-              in.clear();
-              in.seekg(static_cast<std::streamoff>(data_start + static_cast<std::size_t>(at)));
-              in.read(raw.data(), static_cast<std::streamsize>(raw.size()));
-              raw.resize(static_cast<std::size_t>(in.gcount()));
-              return appended_base64 ? base64_prefix(raw, n) : raw;
-            },
-            left);
-      }
-    }
-  }
-}
-
-template <class Reader>
-vtkSmartPointer<Reader> read_xml(const fs::path& path) {
-  require_readable(path);
-  check_xml_claims(path);
-  auto reader = vtkSmartPointer<Reader>::New();
-  VtkMessages messages(reader);
-  reader->SetFileName(path.c_str());
-  reader->Update();
-  if (!messages.error().empty() || !reader->GetOutputAsDataSet())
-    fail_input("{}: not a readable VTK XML file: {}", path.string(), messages.error());
-  return reader;
-}
-
-SurfaceMesh surface_from_polydata(vtkPolyData* pd, const fs::path& path) {
-  SurfaceMesh out;
-  out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path), path);
-  if (pd->GetNumberOfStrips() > 0)
-    fail_input("{}: triangle strips are not supported, expected polygons", path.string());
-  const bool only_polys = pd->GetNumberOfVerts() == 0 && pd->GetNumberOfLines() == 0;
-  std::vector<vtkIdType> source_cell;
-  vtkCellArray* polys = pd->GetPolys();
-  vtkNew<vtkIdList> ids;
-  const vtkIdType first = pd->GetNumberOfVerts() + pd->GetNumberOfLines();
-  polys->InitTraversal();
-  for (vtkIdType c = 0; polys->GetNextCell(ids); ++c) {
-    const vtkIdType n = ids->GetNumberOfIds();
-    if (n < 3) fail_input("{}: polygon {} has {} vertices", path.string(), c, n);
-    for (vtkIdType k = 1; k + 1 < n; ++k) {
-      const vtkIdType np = pd->GetNumberOfPoints();
-      out.triangles.push_back({point_id(ids, 0, np, c, path), point_id(ids, k, np, c, path),
-                               point_id(ids, k + 1, np, c, path)});
-      source_cell.push_back(first + c);
-    }
-  }
-  out.point_data = to_arrays(pd->GetPointData());
-  if (only_polys) out.cell_data = to_arrays(pd->GetCellData(), &source_cell);
-  return out;
-}
-
-SurfaceMesh surface_from_grid(vtkUnstructuredGrid* ug, const fs::path& path) {
-  SurfaceMesh out;
-  out.points = to_points(ug->GetPoints(), length_scale(ug->GetFieldData(), path), path);
-  for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c) {
-    if (ug->GetCellType(c) != VTK_TRIANGLE)
-      fail_input("{}: cell {} is of VTK type {}, expected triangles", path.string(), c,
-                 ug->GetCellType(c));
-    vtkNew<vtkIdList> ids;
-    ug->GetCellPoints(c, ids);
-    const vtkIdType np = ug->GetNumberOfPoints();
-    if (ids->GetNumberOfIds() != 3)
-      fail_input("{}: triangle {} has {} points", path.string(), c, ids->GetNumberOfIds());
-    out.triangles.push_back({point_id(ids, 0, np, c, path), point_id(ids, 1, np, c, path),
-                             point_id(ids, 2, np, c, path)});
-  }
-  out.point_data = to_arrays(ug->GetPointData());
-  out.cell_data = to_arrays(ug->GetCellData());
-  return out;
 }
 
 vtkSmartPointer<vtkPolyData> to_polydata(const SurfaceMesh& mesh) {
@@ -503,6 +174,32 @@ void check_orientation(const TetMesh& mesh, const fs::path& path) {
         path.string(), inverted, flat, mesh.tets.size(), first);
 }
 
+// The mesh value types from a VTK XML piece: points in metres, ids checked before they are
+// narrowed to int.
+Points points_of(const XmlPiece& p) {
+  Points out(3, static_cast<Eigen::Index>(p.n_points()));
+  for (std::size_t i = 0; i < p.points.size(); ++i)
+    out(static_cast<Eigen::Index>(i % 3), static_cast<Eigen::Index>(i / 3)) =
+        p.points[i] * p.length_scale;
+  return out;
+}
+
+// Cell c of `cells`: its point ids, each a point of the piece.
+std::vector<int> cell_ids(const XmlCells& cells, std::size_t c, const XmlPiece& p,
+                          const fs::path& path) {
+  const auto from = static_cast<std::size_t>(c ? cells.offsets[c - 1] : 0);
+  const auto to = static_cast<std::size_t>(cells.offsets[c]);
+  std::vector<int> ids;
+  for (std::size_t k = from; k < to; ++k) {
+    const double v = cells.connectivity[k];
+    if (!(v >= 0 && v < static_cast<double>(p.n_points())) || v != std::floor(v))
+      fail_input("{}: cell {} refers to point {}, but there are {} points", path.string(), c, v,
+                 p.n_points());
+    ids.push_back(static_cast<int>(v));
+  }
+  return ids;
+}
+
 template <class Writer>
 void finish_write(Writer* writer, const fs::path& path) {
   VtkMessages messages(writer);
@@ -520,27 +217,23 @@ void finish_write(Writer* writer, const fs::path& path) {
 
 TetMesh read_tet_mesh(const fs::path& path) {
   if (extension(path) != ".vtu") fail_input("{}: expected a .vtu volume mesh", path.string());
-  auto reader = read_xml<vtkXMLUnstructuredGridReader>(path);
-  vtkUnstructuredGrid* ug = reader->GetOutput();
+  const XmlPiece p = read_vtk_xml(path, "UnstructuredGrid");
   TetMesh out;
-  out.points = to_points(ug->GetPoints(), length_scale(ug->GetFieldData(), path), path);
-  out.tets.reserve(ug->GetNumberOfCells());
-  vtkNew<vtkIdList> ids;
-  for (vtkIdType c = 0; c < ug->GetNumberOfCells(); ++c) {
-    if (ug->GetCellType(c) != VTK_TETRA)
+  out.points = points_of(p);
+  out.tets.reserve(p.cells.size());
+  for (std::size_t c = 0; c < p.cells.size(); ++c) {
+    if (p.types[c] != 10)
       fail_input("{}: cell {} is of VTK type {}, expected linear tetrahedra (10)", path.string(), c,
-                 ug->GetCellType(c));
-    ug->GetCellPoints(c, ids);
-    const vtkIdType np = ug->GetNumberOfPoints();
-    if (ids->GetNumberOfIds() != 4)
-      fail_input("{}: tetrahedron {} has {} points", path.string(), c, ids->GetNumberOfIds());
-    out.tets.push_back({point_id(ids, 0, np, c, path), point_id(ids, 1, np, c, path),
-                        point_id(ids, 2, np, c, path), point_id(ids, 3, np, c, path)});
+                 p.types[c]);
+    const auto ids = cell_ids(p.cells, c, p, path);
+    if (ids.size() != 4)
+      fail_input("{}: tetrahedron {} has {} points", path.string(), c, ids.size());
+    out.tets.push_back({ids[0], ids[1], ids[2], ids[3]});
   }
   if (out.tets.empty()) fail_input("{}: the mesh has no tetrahedra", path.string());
   check_orientation(out, path);
-  out.point_data = to_arrays(ug->GetPointData());
-  out.cell_data = to_arrays(ug->GetCellData());
+  out.point_data = p.point_data;
+  out.cell_data = p.cell_data;
   return out;
 }
 
@@ -565,10 +258,38 @@ void write_tet_mesh(const fs::path& path, const TetMesh& mesh) {
 SurfaceMesh read_surface(const fs::path& path) {
   const std::string ext = extension(path);
   SurfaceMesh out;
-  if (ext == ".vtp") {
-    out = surface_from_polydata(read_xml<vtkXMLPolyDataReader>(path)->GetOutput(), path);
-  } else if (ext == ".vtu") {
-    out = surface_from_grid(read_xml<vtkXMLUnstructuredGridReader>(path)->GetOutput(), path);
+  if (ext == ".vtp" || ext == ".vtu") {
+    const XmlPiece p = read_vtk_xml(path, ext == ".vtp" ? "PolyData" : "UnstructuredGrid");
+    out.points = points_of(p);
+    const XmlCells& faces = ext == ".vtp" ? p.polys : p.cells;
+    if (ext == ".vtp" && p.strips.size() > 0)
+      fail_input("{}: triangle strips are not supported, expected polygons", path.string());
+    // Cell data follow VTK's cell order (vertices, lines, strips, polygons): kept only when
+    // the polygons are all there is (or for grids, of triangles only).
+    const std::size_t first = ext == ".vtp" ? p.verts.size() + p.lines.size() : 0;
+    std::vector<std::size_t> source;
+    for (std::size_t c = 0; c < faces.size(); ++c) {
+      if (ext == ".vtu" && p.types[c] != 5)
+        fail_input("{}: cell {} is of VTK type {}, expected triangles", path.string(), c,
+                   p.types[c]);
+      const auto ids = cell_ids(faces, c, p, path);
+      if (ids.size() < 3 || (ext == ".vtu" && ids.size() != 3))
+        fail_input("{}: polygon {} has {} vertices", path.string(), c, ids.size());
+      for (std::size_t k = 1; k + 1 < ids.size(); ++k) {
+        out.triangles.push_back({ids[0], ids[k], ids[k + 1]});
+        source.push_back(first + c);
+      }
+    }
+    out.point_data = p.point_data;
+    if (first == 0)
+      for (const auto& [name, d] : p.cell_data) {
+        DataArray t{d.components, d.integer, {}};
+        for (std::size_t c : source)
+          for (int k = 0; k < d.components; ++k)
+            t.values.push_back(
+                d.values[c * static_cast<std::size_t>(d.components) + static_cast<std::size_t>(k)]);
+        out.cell_data[name] = std::move(t);
+      }
   } else if (ext == ".vtk") {
     out = read_legacy_surface(path);
   } else {
@@ -618,23 +339,14 @@ void write_polylines(const fs::path& path, const PolylineSet& set) {
 }
 
 PolylineSet read_polylines(const fs::path& path) {
-  const auto reader = read_xml<vtkXMLPolyDataReader>(path);
-  vtkPolyData* pd = reader->GetOutput();
+  const XmlPiece p = read_vtk_xml(path, "PolyData");
   PolylineSet out;
-  out.points = to_points(pd->GetPoints(), length_scale(pd->GetFieldData(), path), path);
-  vtkCellArray* lines = pd->GetLines();
-  vtkNew<vtkIdList> ids;
-  lines->InitTraversal();
-  for (vtkIdType c = 0; lines->GetNextCell(ids); ++c) {
-    std::vector<int> l;
-    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
-      l.push_back(point_id(ids, k, pd->GetNumberOfPoints(), c, path));
-    out.lines.push_back(std::move(l));
-  }
+  out.points = points_of(p);
+  for (std::size_t c = 0; c < p.lines.size(); ++c)
+    out.lines.push_back(cell_ids(p.lines, c, p, path));
   if (out.lines.empty()) fail_input("{}: no polylines", path.string());
-  out.point_data = to_arrays(pd->GetPointData());
-  if (pd->GetNumberOfPolys() == 0 && pd->GetNumberOfVerts() == 0)
-    out.cell_data = to_arrays(pd->GetCellData());
+  out.point_data = p.point_data;
+  if (p.polys.size() == 0 && p.verts.size() == 0) out.cell_data = p.cell_data;
   return out;
 }
 

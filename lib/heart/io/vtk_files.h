@@ -1,7 +1,7 @@
 #pragma once
-// VTK files: XML (.vtu volume meshes, .vtp surfaces, .pvd series; binary appended, zlib) and
-// legacy .vtk (read by heart/io/legacy_vtk.h: versions 4.2 and 5.1, polydata or unstructured
-// grids of triangles).
+// VTK files: XML (.vtu volume meshes, .vtp surfaces, .pvd series) and legacy .vtk surfaces,
+// read by heart/io/vtk_xml.h and heart/io/legacy_vtk.h, written through VTK (XML: binary
+// appended, zlib; legacy: binary, 4.2 or 5.1).
 // Coordinates in files are mm in the LPS frame (FieldData SPACE and length_unit say so);
 // in memory they are metres.
 #include <filesystem>

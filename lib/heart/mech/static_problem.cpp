@@ -245,11 +245,7 @@ StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
 
 StaticProblem parse_static_problem(const std::string& yaml, const std::string& source) {
   const YAML::Node root = io::load_yaml(yaml, source);
-  try {
-    return problem_from(root, source);
-  } catch (const YAML::Exception& e) {  // a key or value of the wrong kind
-    fail_input("{}:{}: {}", source, e.mark.line + 1, e.msg);
-  }
+  return io::with_yaml_errors(source, [&] { return problem_from(root, source); });
 }
 
 StaticProblem read_static_problem(const std::filesystem::path& path) {
