@@ -9,6 +9,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <memory>
 
 #include "heart/core/error.h"
@@ -95,6 +96,8 @@ std::unique_ptr<Element> parse_xml(const std::string& xml, const fs::path& path)
   std::unique_ptr<XML_ParserStruct, void (*)(XML_Parser)> parser(XML_ParserCreate(nullptr),
                                                                  XML_ParserFree);
   if (!parser) fail_runtime("{}: cannot create an XML parser", path.string());
+  if (xml.size() > static_cast<std::size_t>(std::numeric_limits<int>::max()))
+    fail_input("{}: {} bytes of XML, more than one read takes (2 GB)", path.string(), xml.size());
   b.parser = parser.get();
   XML_SetUserData(parser.get(), &b);
   XML_SetElementHandler(parser.get(), on_start, on_end);
@@ -255,24 +258,32 @@ std::string read_blocks(ByteSource& src, const FileInfo& f, const std::string& n
   return out;
 }
 
-double decode_value(const char* p, const std::string& type, bool big) {
-  const int n = type_bytes(type);
-  unsigned char b[8];
-  for (int k = 0; k < n; ++k) b[k] = static_cast<unsigned char>(p[big ? n - 1 - k : k]);
-  auto as = [&](auto v) {
-    std::memcpy(&v, b, sizeof v);
-    return static_cast<double>(v);
-  };
-  if (type == "Int8") return as(std::int8_t{});
-  if (type == "UInt8" || type == "String") return as(std::uint8_t{});
-  if (type == "Int16") return as(std::int16_t{});
-  if (type == "UInt16") return as(std::uint16_t{});
-  if (type == "Int32") return as(std::int32_t{});
-  if (type == "UInt32") return as(std::uint32_t{});
-  if (type == "Int64") return as(std::int64_t{});
-  if (type == "UInt64") return as(std::uint64_t{});
-  if (type == "Float32") return as(float{});
-  return as(double{});
+// The values of `bytes`, stored as `type` in the file's byte order.
+template <class T>
+void decode_as(const std::string& bytes, bool big, std::vector<double>& out) {
+  out.resize(bytes.size() / sizeof(T));
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, bytes.data() + i * sizeof(T), sizeof(T));
+    if (big) std::reverse(b, b + sizeof(T));
+    T v;
+    std::memcpy(&v, b, sizeof(T));
+    out[i] = static_cast<double>(v);
+  }
+}
+
+void decode_values(const std::string& bytes, const std::string& type, bool big,
+                   std::vector<double>& out) {
+  if (type == "Int8") return decode_as<std::int8_t>(bytes, big, out);
+  if (type == "UInt8" || type == "String") return decode_as<std::uint8_t>(bytes, big, out);
+  if (type == "Int16") return decode_as<std::int16_t>(bytes, big, out);
+  if (type == "UInt16") return decode_as<std::uint16_t>(bytes, big, out);
+  if (type == "Int32") return decode_as<std::int32_t>(bytes, big, out);
+  if (type == "UInt32") return decode_as<std::uint32_t>(bytes, big, out);
+  if (type == "Int64") return decode_as<std::int64_t>(bytes, big, out);
+  if (type == "UInt64") return decode_as<std::uint64_t>(bytes, big, out);
+  if (type == "Float32") return decode_as<float>(bytes, big, out);
+  decode_as<double>(bytes, big, out);
 }
 
 // ------------------------------------------------------------------------ data arrays
@@ -355,11 +366,7 @@ Array read_array(const Element& e, double tuples, const FileInfo& f) {
     fail_input("{}:{}: data array '{}' has format '{}', expected ascii, binary or appended",
                f.path.string(), e.line, a.name, format);
   }
-  const int size = type_bytes(a.type);
-  a.values.resize(bytes.size() / static_cast<std::size_t>(size));
-  for (std::size_t i = 0; i < a.values.size(); ++i)
-    a.values[i] =
-        decode_value(bytes.data() + i * static_cast<std::size_t>(size), a.type, f.big_endian);
+  decode_values(bytes, a.type, f.big_endian, a.values);
   return a;
 }
 
