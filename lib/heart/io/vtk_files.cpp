@@ -17,7 +17,6 @@
 #include <vtkUnstructuredGrid.h>
 #include <vtkXMLPolyDataWriter.h>
 #include <vtkXMLUnstructuredGridWriter.h>
-#include <zlib.h>
 #include <Eigen/Geometry>
 
 #include <cctype>
@@ -25,7 +24,6 @@
 #include <cstdlib>
 #include <fstream>
 #include <optional>
-#include <set>
 #include <sstream>
 #include <string_view>
 
