@@ -41,5 +41,6 @@ heart_test(test_tools tools/test_heart_volumes.cpp tools/test_heart_observe.cpp
 add_dependencies(test_tools heart-volumes heart-observe heart-phantom heart-mesh heart-activate
                  heart-simulate heart-unload heart-fibres heart-ut heart-sweep heart-report)
 heart_test(test_mech mech/test_material.cpp mech/test_solid.cpp mech/test_static_problem.cpp
+           mech/test_dynamic_problem.cpp
            mech/test_block_matrix.cpp
            mech/test_dynamics.cpp mech/test_bcs.cpp mech/test_unloading.cpp)

@@ -48,6 +48,9 @@ int main(int argc, char** argv) {
       "(valve channels included) go to stderr and, with --volumes, to a CSV.\n"
       "--land-ellipsoid: the Land et al. 2015 truncated ellipsoid as mesh.vtu + surfaces.vtp.\n"
       "--land-beam H: the Land et al. 2015 beam at spacing H mm, mesh.vtu + surfaces.vtp.\n"
+      "--arostica-ellipsoid: the Arostica et al. 2025 elastodynamics benchmark's ventricle (long\n"
+      "axis x, apex at -x, cell fibre and sheet as the benchmark defines them) as mesh.vtu +\n"
+      "surfaces.vtp (tags 1 endocardium, 3 epicardium, 4 base).\n"
       "--slab LxWxH: a box of tetrahedra with a uniform fibre (for Eikonal checks).\n"
       "--beating DIR: a two-chamber heart beating by an analytic affine motion (cavity volumes\n"
       "known exactly), as the inputs heart-volumes takes.\n"
@@ -61,12 +64,13 @@ int main(int argc, char** argv) {
       "  heart-phantom -o sax.nii.gz --segmentation --voxel 1.5,1.5,8 --slice-shift 2\n"
       "  heart-phantom --land-ellipsoid --resolution 2 -o land.vtu --surfaces land_surfaces.vtp\n"
       "  heart-phantom --land-beam 0.25 -o beam.vtu --surfaces beam_surfaces.vtp\n"
+      "  heart-phantom --arostica-ellipsoid --resolution 2 -o lv.vtu --surfaces lv_surfaces.vtp\n"
       "  heart-phantom --slab 20x7x3 --spacing 0.5 --fibre 1,0,0 -o slab.vtu\n"
       "  heart-phantom --beating sample/ --frames 30 --period 0.93");
   auto& app = tool.app();
   std::string output, surfaces, beating, slab, voxel = "1", labels_text, volumes_path;
   std::string fibre = "1,0,0";
-  bool land = false, mirrored = false;
+  bool land = false, mirrored = false, arostica = false;
   double beam_spacing_mm = 0;
   int resolution = 1, wall_layers = 0;
   double spacing_mm = 0.5, scale = 1, rotate_deg = 0;
@@ -90,10 +94,14 @@ int main(int argc, char** argv) {
                  "Shift each slice in its plane by up to this many mm (breath-hold misalignment)");
   app.add_option("--seed", seed, "Seed of the slice shifts")->capture_default_str();
   app.add_flag("--land-ellipsoid", land, "Write the Land 2015 truncated ellipsoid mesh");
+  app.add_flag("--arostica-ellipsoid", arostica,
+               "Write the Arostica 2025 benchmark's ventricle (3312, 27072, 92016 tetrahedra at N "
+               "= 1, 2, 3)");
   app.add_option("--land-beam", beam_spacing_mm,
                  "Write the Land 2015 beam (10 x 1 x 1 mm) at this spacing in mm, with surfaces "
                  "tagged 1 (clamped x = 0), 2 (pressurised z = 0), 3 (the rest)");
-  app.add_option("--resolution", resolution, "Land ellipsoid: N layers through the wall")
+  app.add_option("--resolution", resolution,
+                 "Land ellipsoid: N layers through the wall; Arostica ellipsoid: 2 N layers")
       ->capture_default_str();
   app.add_option("--wall-layers", wall_layers,
                  "Land ellipsoid: transmural layers, if not N (the surface keeps --resolution)");
@@ -114,8 +122,10 @@ int main(int argc, char** argv) {
   return tool.run(argc, argv, [&] {
     using namespace heart;
     const bool beam = beam_spacing_mm != 0;
-    const int modes = !beating.empty() + land + !slab.empty() + beam;
-    if (modes > 1) fail_input("choose one of --beating, --land-ellipsoid, --land-beam, --slab");
+    const int modes = !beating.empty() + land + arostica + !slab.empty() + beam;
+    if (modes > 1)
+      fail_input(
+          "choose one of --beating, --land-ellipsoid, --arostica-ellipsoid, --land-beam, --slab");
     if (!beating.empty()) {
       o.field_spacing = field_spacing_mm * units::mm;
       phantom::write_beating_sample(beating, o);
@@ -123,13 +133,18 @@ int main(int argc, char** argv) {
     }
     if (output.empty()) fail_input("-o/--output is required");
     cli::OutputFiles out;
-    if (land || beam) {
-      if (surfaces.empty()) fail_input("--land-ellipsoid and --land-beam need --surfaces");
-      const auto m = land ? phantom::land_ellipsoid(resolution, wall_layers, mirrored)
-                          : phantom::land_beam(beam_spacing_mm * units::mm);
+    if (land || beam || arostica) {
+      if (surfaces.empty())
+        fail_input("--land-ellipsoid, --arostica-ellipsoid and --land-beam need --surfaces");
+      const auto m = land       ? phantom::land_ellipsoid(resolution, wall_layers, mirrored)
+                     : arostica ? phantom::arostica_ellipsoid(resolution)
+                                : phantom::land_beam(beam_spacing_mm * units::mm);
       io::write_tet_mesh(out.add(output), m.mesh);
       io::write_surface(out.add(surfaces), m.surfaces);
-      spdlog::info("Land 2015 {}: {} tetrahedra, {} points", land ? "ellipsoid" : "beam",
+      spdlog::info("{}: {} tetrahedra, {} points",
+                   land       ? "Land 2015 ellipsoid"
+                   : arostica ? "Arostica 2025 ellipsoid"
+                              : "Land 2015 beam",
                    m.mesh.tets.size(), m.mesh.points.cols());
     } else if (!slab.empty()) {
       const Eigen::Vector3d size = parse_triplet(slab, 'x', "--slab") * units::mm;

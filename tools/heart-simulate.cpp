@@ -16,6 +16,7 @@
 #include "heart/io/csv.h"
 #include "heart/io/parameters.h"
 #include "heart/io/vtk_files.h"
+#include "heart/mech/dynamic_problem.h"
 #include "heart/mech/static_problem.h"
 
 namespace {
@@ -143,46 +144,69 @@ int main(int argc, char** argv) {
       "deformed meshes. --print-defaults writes the parameter schema.\n"
       "Static problems (--static PROBLEM.yaml): Guccione or Mooney-Rivlin, cavity or open-face\n"
       "pressure, active tension, fixed surfaces, load stages; writes the load path (CSV) and,\n"
-      "with --deformed, the mesh with the point array displacement_mm.",
+      "with --deformed, the mesh with the point array displacement_mm.\n"
+      "Dynamic problems (--dynamic PROBLEM.yaml): the same solids with inertia, viscosity,\n"
+      "spring-dashpot supports and prescribed pressure and active-tension waveforms over time\n"
+      "(the Arostica et al. 2025 elastodynamics benchmark); writes the probes' displacements\n"
+      "(time,NAME_ux,NAME_uy,NAME_uz,... in s and mm) at the output times.",
       "  heart-simulate --print-defaults params.yaml\n"
       "  heart-simulate --mesh mesh.vtu --surfaces surfaces.vtp --params params.yaml -o "
       "curves.csv\n"
       "  heart-simulate --static samples/verification/land2015_p2.yaml --mesh land.vtu \\\n"
-      "                 --surfaces land_surfaces.vtp -o p2.csv --deformed p2.vtu");
+      "                 --surfaces land_surfaces.vtp -o p2.csv --deformed p2.vtu\n"
+      "  heart-simulate --dynamic samples/verification/arostica_step_1.yaml --mesh lv.vtu \\\n"
+      "                 --surfaces lv_surfaces.vtp -o step_1.csv --summary step_1_solver.csv");
   auto& app = tool.app();
   std::string problem_path, mesh_path, surfaces_path, output, deformed, summary;
+  std::string dynamic_path, loads_path;
   auto* static_opt =
       app.add_option("--static", problem_path, "Static problem (YAML) instead of the beat");
+  auto* dynamic_opt =
+      app.add_option("--dynamic", dynamic_path, "Dynamic problem (YAML) instead of the beat")
+          ->excludes(static_opt);
+  app.add_option("--loads", loads_path,
+                 "Dynamic problems: the loads and Newton iterations at the output times (CSV)")
+      ->needs(dynamic_opt);
   BeatArguments beat_args;
   std::string defaults_path;
   app.add_option("--print-defaults", defaults_path,
                  "Write every beat parameter (unit, bounds, Table 1 range, default) to this "
                  "YAML file and stop")
-      ->excludes(static_opt);
+      ->excludes(static_opt)
+      ->excludes(dynamic_opt);
   app.add_option("--params", beat_args.params, "Beat parameters (YAML; defaults for the rest)")
-      ->excludes(static_opt);
+      ->excludes(static_opt)
+      ->excludes(dynamic_opt);
   app.add_option("--series", beat_args.series, "Deformed meshes over the beat (.pvd)")
-      ->excludes(static_opt);
+      ->excludes(static_opt)
+      ->excludes(dynamic_opt);
   app.add_option("--end-systole", beat_args.end_systole,
                  "The mesh at the LV's end-systole of the last beat (.vtu with point "
                  "displacement_mm from the mesh)")
-      ->excludes(static_opt);
+      ->excludes(static_opt)
+      ->excludes(dynamic_opt);
   app.add_option("--every", beat_args.every, "Write every K-th step to the series")
-      ->excludes(static_opt);
-  app.add_option("--beats", beat_args.beats, "Number of beats")->excludes(static_opt);
+      ->excludes(static_opt)
+      ->excludes(dynamic_opt);
+  app.add_option("--beats", beat_args.beats, "Number of beats")
+      ->excludes(static_opt)
+      ->excludes(dynamic_opt);
   app.add_flag("--plain-p1", beat_args.plain_p1,
                "The paper's plain tetrahedra (K/2 (J-1)^2 per element, which locks) instead of the "
                "nodal-pressure solid")
-      ->excludes(static_opt);
+      ->excludes(static_opt)
+      ->excludes(dynamic_opt);
   auto* reference_opt =
       app.add_option("--reference", beat_args.reference,
                      "Stress-free reference (.vtu from heart-unload): the beat's preload inflates "
                      "it to the mesh's end-diastolic geometry; default the mesh itself")
-          ->excludes(static_opt);
+          ->excludes(static_opt)
+          ->excludes(dynamic_opt);
   auto* unload_opt = app.add_flag("--unload", beat_args.unload,
                                   "Unload the mesh first (heart-unload at these parameters) and "
                                   "start from that reference")
                          ->excludes(static_opt)
+                         ->excludes(dynamic_opt)
                          ->excludes(reference_opt);
   app.add_option("--unload-start", beat_args.unload_start,
                  "First reference the unloading tries (.vtu, e.g. heart-unload's at nearby "
@@ -213,6 +237,39 @@ int main(int argc, char** argv) {
          {std::pair{&mesh_path, "--mesh"}, std::pair{&surfaces_path, "--surfaces"},
           std::pair{&output, "-o"}})
       if (value->empty()) fail_input("{} is required", flag);
+    if (!dynamic_path.empty()) {
+      if (!deformed.empty() || !initial_path.empty())
+        fail_input("--deformed and --initial belong to --static problems");
+      const mech::StaticProblem problem = mech::read_static_problem(dynamic_path);
+      if (!problem.dynamics)
+        fail_input("{}: no 'dynamics' block: a static problem runs with --static", dynamic_path);
+      const TetMesh mesh = io::read_tet_mesh(mesh_path);
+      const SurfaceMesh surfaces = io::read_surface(surfaces_path);
+      const Stopwatch start;
+      const mech::DynamicResult r = mech::run_dynamic_problem(problem, mesh, surfaces, mesh_path);
+      const double seconds = start.seconds();
+      spdlog::info(
+          "{} tetrahedra, {} free dofs: {} steps, {} Newton iterations, {} factorisations, "
+          "{} CG iterations, {:.1f} s (assembly {:.1f} s, linear solves {:.1f} s)",
+          mesh.tets.size(), r.free_dofs, r.steps, r.solver.iterations, r.solver.factorisations,
+          r.solver.cg_iterations, seconds, r.solver.assembly_seconds, r.solver.solve_seconds);
+      cli::OutputFiles out;
+      io::write_csv(out.add(output), r.series);
+      if (!loads_path.empty()) io::write_csv(out.add(loads_path), r.loads);
+      if (!summary.empty()) {
+        std::vector<std::pair<std::string, double>> rows = {
+            {"tetrahedra", double(mesh.tets.size())},
+            {"free_dofs", double(r.free_dofs)},
+            {"steps", double(r.steps)},
+            {"factor_nonzeros", r.factor_nonzeros}};
+        const auto solver_rows = r.solver.rows();
+        rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
+        rows.push_back({"total_s", seconds});
+        io::write_csv(out.add(summary), io::quantity_table(rows));
+      }
+      out.commit();
+      return;
+    }
     if (problem_path.empty()) {
       beat_args.summary = summary;
       if (!deformed.empty() || !initial_path.empty())

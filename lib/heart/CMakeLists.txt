@@ -52,6 +52,8 @@ add_library(heart STATIC
   linalg/sparse_cholesky.cpp
   linalg/supernodal_ldl.cpp
   mech/bcs.cpp
+  mech/bestel_waveform.cpp
+  mech/dynamic_problem.cpp
   mech/block_matrix.cpp
   mech/material.cpp
   mech/solid.cpp

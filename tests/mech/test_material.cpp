@@ -86,3 +86,48 @@ TEST(Material, GuccioneIsTransverselyIsotropicAboutTheFibre) {
   EXPECT_NEAR(W1, W2, 1e-12 * W1);
   EXPECT_LT((S1 - S2).norm(), 1e-10 * S1.norm());
 }
+
+namespace {
+
+// The constants of the Arostica et al. 2025 benchmark (its Table 2), Pa.
+HolzapfelOgdenParameters benchmark_ho(double k) {
+  HolzapfelOgdenParameters p;
+  p.a = 59, p.b = 8.023, p.af = 18472, p.bf = 16.026, p.as = 2481, p.bs = 11.12, p.afs = 216,
+  p.bfs = 11.436, p.k = k;
+  return p;
+}
+
+}  // namespace
+
+TEST(Material, HolzapfelOgdenStressAndTangent) {
+  // The smoothed switch of the benchmark (k = 100) and the sharp one (test_C stretches the
+  // frame's fibre and sheet away from I4 = 1, where the sharp switch is smooth).
+  check_law(HolzapfelOgden(benchmark_ho(100)));
+  check_law(HolzapfelOgden(benchmark_ho(0)));
+}
+
+TEST(Material, HolzapfelOgdenFibreTermsAreInCNotCbar) {
+  // A pure dilatation stretches the fibre (I4f = s^2), so unlike an isochoric law the
+  // unsplit fibre terms carry stress; with the sharp switch, compression (s < 1) carries none.
+  const HolzapfelOgden law(benchmark_ho(0));
+  const Eigen::Matrix3d R = test_frame();
+  Sym6 S_stretch, S_compress;
+  isochoric_response(law, 1.1 * 1.1 * Eigen::Matrix3d::Identity(), R, &S_stretch, nullptr);
+  isochoric_response(law, 0.9 * 0.9 * Eigen::Matrix3d::Identity(), R, &S_compress, nullptr);
+  const Eigen::Vector3d f = R.row(0).transpose();
+  EXPECT_GT(f.dot(from_voigt(S_stretch) * f), 1e3);  // Pa
+  EXPECT_LT(S_compress.norm(), 1e-9);
+}
+
+TEST(Material, SimoTaylorVolumetricEnergy) {
+  // U = K/4 (J^2 - 1 - 2 ln J): U(1) = U'(1) = 0, U''(1) = K, derivatives by differences.
+  const Volumetric v{2e6, VolumetricForm::log};
+  EXPECT_DOUBLE_EQ(v.U(1), 0);
+  EXPECT_DOUBLE_EQ(v.dU(1), 0);
+  EXPECT_DOUBLE_EQ(v.d2U(1), 2e6);
+  for (double J : {0.8, 0.97, 1.05, 1.3}) {
+    const double h = 1e-6;
+    EXPECT_NEAR((v.U(J + h) - v.U(J - h)) / (2 * h), v.dU(J), 1e-6 * 2e6);
+    EXPECT_NEAR((v.dU(J + h) - v.dU(J - h)) / (2 * h), v.d2U(J), 1e-6 * 2e6);
+  }
+}

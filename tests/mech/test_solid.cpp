@@ -325,6 +325,85 @@ TEST(Solid, SpringAndDashpotTangentsInADynamicStep) {
             1e-9 * c / in.dt * (x.col(n) - in.x_n.col(n)).norm());
 }
 
+TEST(Solid, HolzapfelOgdenWithTheSimoTaylorPenalty) {
+  // The benchmark's law and penalty in both volume treatments: forces and tangent against
+  // finite differences of the energy.
+  HolzapfelOgdenParameters ho;
+  ho.a = 59, ho.b = 8.023, ho.af = 18472, ho.bf = 16.026, ho.as = 2481, ho.bs = 11.12, ho.afs = 216,
+  ho.bfs = 11.436, ho.k = 100;
+  for (VolumeTreatment v : {VolumeTreatment::nodal, VolumeTreatment::element}) {
+    Fixture fx;
+    const auto& m = fx.land.mesh;
+    const Solid solid(m, std::make_shared<HolzapfelOgden>(ho), frames(m),
+                      {v, 1e6, 0, PressureIterate::displacement, VolumetricForm::log});
+    Mechanics problem(solid, fx.constraints, {}, {});
+    check(problem, perturbed(m.points, 2e-4, 3), 1.0);
+  }
+}
+
+TEST(Solid, NormalSpringsAndDashpotsInADynamicStep) {
+  // Springs and dashpots through a direction per node (the benchmark's normal Robin
+  // condition on the epicardium): forces and tangent against finite differences, and a
+  // displacement along the plane normal to the direction costs nothing.
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  const Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m),
+                    {VolumeTreatment::nodal, 1e6});
+  for (int n = 0; n < m.points.cols(); n += 5) {
+    const Eigen::Vector3d d = Eigen::Vector3d(1, 0.3 * (n % 3), -0.2).normalized();
+    fx.constraints.springs.nodes.push_back(n);
+    fx.constraints.springs.stiffness.push_back(20.0 + n);
+    fx.constraints.springs.damping.push_back(0.5 + 0.01 * n);
+    fx.constraints.springs.directions.push_back(d * d.transpose());
+  }
+  Mechanics problem(solid, fx.constraints, {}, {});
+  Inertia in;
+  in.mass = lumped_mass(m, 1000);
+  in.x_n = perturbed(m.points, 1e-4, 5);
+  in.v_n = Points::Constant(3, m.points.cols(), 1e-3);
+  in.dt = 2e-3;
+  problem.set_inertia(&in);
+  check(problem, perturbed(m.points, 2e-4, 13), 1.0);
+  problem.set_inertia(nullptr);
+  const int n = 10;
+  const Eigen::Vector3d d = Eigen::Vector3d(1, 0.3 * (n % 3), -0.2).normalized();
+  Points x = m.points;
+  x.col(n) += 1e-4 * d.unitOrthogonal();
+  EXPECT_NEAR(problem.boundary_energy(x), 0, 1e-20);
+  x.col(n) += 1e-4 * d;
+  EXPECT_NEAR(problem.boundary_energy(x), 0.5 * (20.0 + n) * 1e-8, 1e-12);
+}
+
+TEST(Solid, SymmetricFaceTangentIsTheFullOnesSymmetricPart) {
+  // An open face under follower pressure: the residual is the same, the tangent the
+  // symmetric part of the full one, and the problem counts as symmetric.
+  Fixture fx;
+  const auto& m = fx.land.mesh;
+  const Solid solid(m, std::make_shared<Guccione>(10e3, 1, 1, 1), frames(m),
+                    {VolumeTreatment::element, 1e6});
+  const std::vector<Triangle> epi = tagged(fx.land, 3);
+  FaceLoad full{epi, {0, 3e3}, {}}, sym = full;
+  sym.symmetric_tangent = true;
+  Mechanics a(solid, fx.constraints, {}, {full}), b(solid, fx.constraints, {}, {sym});
+  EXPECT_FALSE(a.symmetric());
+  EXPECT_TRUE(b.symmetric());
+  const Points x = perturbed(m.points, 2e-5, 9);
+  Eigen::VectorXd Ra, Rb;
+  solid.reset_linearisation();
+  a.evaluate(x, 0.7, &Ra, true);
+  solid.reset_linearisation();
+  b.evaluate(x, 0.7, &Rb, true);
+  EXPECT_LT((Ra - Rb).norm(), 1e-14 * Ra.norm());
+  const Eigen::MatrixXd A = dense(a.matrix()), B = dense(b.matrix());
+  // The skew part is the face load's alone, small against the solid's tangent.
+  const double skew = (A - A.transpose()).norm();
+  EXPECT_GT(skew, 1e-6 * A.norm());
+  EXPECT_LT(skew, 1e-2 * A.norm());
+  EXPECT_LT((B - 0.5 * (A + A.transpose())).norm(), 1e-12 * A.norm());
+  EXPECT_LT((B - B.transpose()).norm(), 1e-12 * A.norm());
+  std::printf("face load: |K - K'| = %.3g N/m against |K| = %.3g N/m\n", skew, A.norm());
+}
+
 // The quadratic tetrahedron (P2 with a mean dilatation per cell).
 namespace {
 

@@ -183,7 +183,7 @@ TEST(StaticProblem, BaseHeldInZOnlyWithWeakSpringsSlidesOutAndStaysCentred) {
   ASSERT_EQ(p.fixed_components.size(), 1u);
   EXPECT_TRUE(p.fixed_components[0].second[2] && !p.fixed_components[0].second[0]);
   ASSERT_EQ(p.springs.size(), 1u);
-  EXPECT_DOUBLE_EQ(p.springs[0].second, 1e3);  // Pa/m
+  EXPECT_DOUBLE_EQ(p.springs[0].stiffness, 1e3);  // Pa/m
   const StaticResult r = run_static_problem(p, land.mesh, land.surfaces, "land");
   EXPECT_LT(r.path.numbers("endo_apex_z_mm").back(), -25.634 - 0.5);  // the fixed base: -25.634
   EXPECT_LT(std::abs(r.path.numbers("endo_apex_x_mm").back()), 0.15);

@@ -2,8 +2,10 @@
 
 #include <Eigen/Dense>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "heart/core/error.h"
 
@@ -128,6 +130,81 @@ double isochoric_response(const IsochoricLaw& law, const Eigen::Matrix3d& C,
     // - 2/3 (C^-1 (x) S_iso + S_iso (x) C^-1).
     T -= 2.0 / 3 * (ci * Siso.transpose() + Siso * ci.transpose());
     *CC = T;
+  }
+  const double Wu = law.add_unsplit(C, frame, S, CC);
+  return W + Wu;
+}
+
+HolzapfelOgden::HolzapfelOgden(const HolzapfelOgdenParameters& p) : p_(p) {
+  if (!(p.a > 0 && p.b > 0 && p.af >= 0 && p.bf > 0 && p.as >= 0 && p.bs > 0 && p.afs >= 0 &&
+        p.bfs > 0 && p.k >= 0))
+    fail_input(
+        "Holzapfel-Ogden needs a > 0, af, as, afs >= 0, b, bf, bs, bfs > 0 and k >= 0 (a = {}, "
+        "b = {}, af = {}, bf = {}, as = {}, bs = {}, afs = {}, bfs = {}, k = {})",
+        p.a, p.b, p.af, p.bf, p.as, p.bs, p.afs, p.bfs, p.k);
+}
+
+double HolzapfelOgden::evaluate(const Eigen::Matrix3d& Cb, const Eigen::Matrix3d&,
+                                Eigen::Matrix3d* Sbar, Tangent6* CCbar) const {
+  const double q = p_.b * (Cb.trace() - 3);
+  if (!(q < 200)) return std::numeric_limits<double>::infinity();
+  const double e = std::exp(q);
+  // dW/dC_bar = a/2 e I.
+  if (Sbar) *Sbar = p_.a * e * Eigen::Matrix3d::Identity();
+  if (CCbar) {
+    CCbar->setZero();
+    CCbar->topLeftCorner<3, 3>().setConstant(2 * p_.a * p_.b * e);
+  }
+  return p_.a / (2 * p_.b) * (e - 1);
+}
+
+namespace {
+
+// psi(I) = a/(2b) H(I) (exp(b (I - 1)^2) - 1) and its first two derivatives in I.
+struct Switched {
+  double psi = 0, d1 = 0, d2 = 0;
+};
+Switched switched_exponential(double a, double b, double k, double I) {
+  const double d = I - 1, q = b * d * d;
+  if (!(q < 200)) return {std::numeric_limits<double>::infinity(), 0, 0};
+  const double e = std::exp(q), E = e - 1, E1 = 2 * b * d * e, E2 = (2 * b + 4 * b * b * d * d) * e;
+  double H = d > 0 ? 1 : 0, H1 = 0, H2 = 0;
+  if (k > 0) {
+    H = 1 / (1 + std::exp(-k * d));
+    H1 = k * H * (1 - H);
+    H2 = k * H1 * (1 - 2 * H);
+  }
+  const double c = a / (2 * b);
+  return {c * H * E, c * (H1 * E + H * E1), c * (H2 * E + 2 * H1 * E1 + H * E2)};
+}
+
+}  // namespace
+
+double HolzapfelOgden::add_unsplit(const Eigen::Matrix3d& C, const Eigen::Matrix3d& R, Sym6* S,
+                                   Tangent6* CC) const {
+  const Eigen::Vector3d f = R.row(0).transpose(), s = R.row(1).transpose();
+  double W = 0;
+  // dI4/dC = f (x) f; S += 2 psi' A, CC += 4 psi'' A (x) A.
+  const std::pair<Eigen::Vector3d, std::array<double, 2>> families[2] = {{f, {p_.af, p_.bf}},
+                                                                         {s, {p_.as, p_.bs}}};
+  for (const auto& [v, ab] : families) {
+    if (ab[0] == 0) continue;
+    const Switched w = switched_exponential(ab[0], ab[1], p_.k, v.dot(C * v));
+    if (!std::isfinite(w.psi)) return w.psi;
+    W += w.psi;
+    const Sym6 A = to_voigt(v * v.transpose());
+    if (S) *S += 2 * w.d1 * A;
+    if (CC) *CC += 4 * w.d2 * A * A.transpose();
+  }
+  if (p_.afs > 0) {
+    // dI8/dC = sym(f (x) s).
+    const double I8 = f.dot(C * s), q = p_.bfs * I8 * I8;
+    if (!(q < 200)) return std::numeric_limits<double>::infinity();
+    const double e = std::exp(q);
+    W += p_.afs / (2 * p_.bfs) * (e - 1);
+    const Sym6 A = to_voigt(f * s.transpose());
+    if (S) *S += 2 * p_.afs * I8 * e * A;
+    if (CC) *CC += 4 * p_.afs * (1 + 2 * q) * e * A * A.transpose();
   }
   return W;
 }

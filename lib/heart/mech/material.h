@@ -11,6 +11,8 @@
 // treatment (nodal or element Jacobians), not to the material.
 #include <Eigen/Core>
 
+#include <cmath>
+
 namespace heart::mech {
 
 using Sym6 = Eigen::Matrix<double, 6, 1>;
@@ -35,6 +37,14 @@ class IsochoricLaw {
   virtual double evaluate(const Eigen::Matrix3d& Cbar, const Eigen::Matrix3d& frame,
                           Eigen::Matrix3d* Sbar, Tangent6* CCbar) const = 0;
   virtual bool needs_frame() const { return false; }
+  // Terms of the law written in C itself rather than C_bar (the fibre and sheet terms of the
+  // Arostica et al. 2025 Holzapfel-Ogden law, as every code of that benchmark writes them):
+  // returns their energy and adds S = 2 dW/dC and CC = 4 d2W/dC2 (tensor components, as the
+  // isochoric response's). Returns +inf where the energy overflows.
+  virtual double add_unsplit(const Eigen::Matrix3d& /*C*/, const Eigen::Matrix3d& /*frame*/,
+                             Sym6* /*S*/, Tangent6* /*CC*/) const {
+    return 0;
+  }
 };
 
 // Paper eq. 1: W = c1 (I1_bar - 3) + c2 (I2_bar - 3).
@@ -62,17 +72,55 @@ class Guccione final : public IsochoricLaw {
   double C_, b_[3][3];
 };
 
+// Holzapfel and Ogden 2009 as the cardiac elastodynamics benchmark of Arostica et al. 2025
+// writes it (its Table 2; finsberg/cardiac_benchmark and svMultiPhysics' HO_ma state the same):
+//   W = a/(2b) (exp(b (I1_bar - 3)) - 1)
+//     + sum_{i=f,s} a_i/(2 b_i) H(I4i) (exp(b_i (I4i - 1)^2) - 1)
+//     + a_fs/(2 b_fs) (exp(b_fs I8fs^2) - 1),
+// I4f = f.C f, I4s = s.C s, I8fs = f.C s in C (not C_bar), H(I) = 1 / (1 + exp(-k (I - 1))) the
+// smoothed switch that lets compressed fibres carry (almost) nothing; k = 0 takes the sharp
+// switch H = [I > 1]. The frame's rows are f, s and n; only f and s enter.
+struct HolzapfelOgdenParameters {
+  double a = 0, b = 0, af = 0, bf = 0, as = 0, bs = 0, afs = 0, bfs = 0;  // Pa, 1
+  double k = 100;                                                         // 1
+};
+class HolzapfelOgden final : public IsochoricLaw {
+ public:
+  explicit HolzapfelOgden(const HolzapfelOgdenParameters& p);
+  double evaluate(const Eigen::Matrix3d& Cbar, const Eigen::Matrix3d& frame, Eigen::Matrix3d* Sbar,
+                  Tangent6* CCbar) const override;
+  double add_unsplit(const Eigen::Matrix3d& C, const Eigen::Matrix3d& frame, Sym6* S,
+                     Tangent6* CC) const override;
+  bool needs_frame() const override { return true; }
+
+ private:
+  HolzapfelOgdenParameters p_;
+};
+
 // The isochoric part of W(C) = W_bar(J^(-2/3) C): S_iso and CC_iso from the law's S_bar and
-// CC_bar by the projection of Holzapfel (2000, eq. 6.168-6.170). Returns W_bar.
+// CC_bar by the projection of Holzapfel (2000, eq. 6.168-6.170), plus the law's unsplit terms.
+// Returns the energy.
 double isochoric_response(const IsochoricLaw& law, const Eigen::Matrix3d& C,
                           const Eigen::Matrix3d& frame, Sym6* S, Tangent6* CC);
 
-// Volumetric energy per reference volume, the paper's U(J) = K/2 (J - 1)^2.
+// Volumetric energy per reference volume: the paper's U(J) = K/2 (J - 1)^2 (quadratic), or
+// U(J) = K/4 (J^2 - 1 - 2 ln J) (log, Arostica et al. 2025's penalty; U'' = K at J = 1 too).
+enum class VolumetricForm { quadratic, log };
 struct Volumetric {
   double K;
-  double U(double J) const { return 0.5 * K * (J - 1) * (J - 1); }
-  double dU(double J) const { return K * (J - 1); }
-  double d2U(double) const { return K; }
+  VolumetricForm form = VolumetricForm::quadratic;
+  double U(double J) const {
+    if (form == VolumetricForm::log) return 0.25 * K * (J * J - 1 - 2 * std::log(J));
+    return 0.5 * K * (J - 1) * (J - 1);
+  }
+  double dU(double J) const {
+    if (form == VolumetricForm::log) return 0.5 * K * (J - 1 / J);
+    return K * (J - 1);
+  }
+  double d2U(double J) const {
+    if (form == VolumetricForm::log) return 0.5 * K * (1 + 1 / (J * J));
+    return K;
+  }
 };
 
 }  // namespace heart::mech

@@ -83,9 +83,16 @@ void add_quadratic_face_load(const FaceLoad& f, double p, const Points& x, Eigen
         for (int a = 0; a < 6; ++a) R->segment<3>(3 * nodes[a]) += p * q.w * N[a] * n;
       if (K) {
         const Eigen::Matrix3d S1 = cross_matrix(t1), S2 = cross_matrix(t2);
+        // Block (a, b); with a symmetric tangent, the symmetric part (B_ab + B_ba') / 2.
+        auto block = [&](int a, int b) -> Eigen::Matrix3d {
+          return p * q.w * N[a] * (Nx[b] * -S2 + Ne[b] * S1);
+        };
         for (int a = 0; a < 6; ++a)
           for (int b = 0; b < 6; ++b)
-            K->add(nodes[a], nodes[b], p * q.w * N[a] * (Nx[b] * -S2 + Ne[b] * S1));
+            K->add(nodes[a], nodes[b],
+                   f.symmetric_tangent
+                       ? Eigen::Matrix3d(0.5 * (block(a, b) + block(b, a).transpose()))
+                       : block(a, b));
       }
     }
   }
@@ -151,8 +158,12 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
       if (tangent) {
         const Eigen::Matrix3d dA[3] = {0.5 * cross_matrix(x2 - x1), 0.5 * cross_matrix(x0 - x2),
                                        0.5 * cross_matrix(x1 - x0)};
-        for (int a : t)
-          for (int b = 0; b < 3; ++b) K_.add(a, t[b], p / 3 * dA[b]);
+        // Block (a, b) of the stiffness is p/3 dA_b; its symmetric part p/6 (dA_b - dA_a)
+        // (cross matrices are skew).
+        for (int a = 0; a < 3; ++a)
+          for (int b = 0; b < 3; ++b)
+            K_.add(t[a], t[b],
+                   f.symmetric_tangent ? Eigen::Matrix3d(p / 6 * (dA[b] - dA[a])) : p / 3 * dA[b]);
       }
     }
   }
@@ -172,9 +183,10 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
       const int n = s.nodes[i];
       const double c = s.damping[i] / in.dt;
       const Eigen::Vector3d d = x.col(n) - in.x_n.col(n);
-      energy += 0.5 * c * d.squaredNorm();
-      if (R) R->segment<3>(3 * n) += c * d;
-      if (tangent) K_.add(n, n, c * Eigen::Matrix3d::Identity());
+      const Eigen::Matrix3d D = s.direction(i);
+      energy += 0.5 * c * d.dot(D * d);
+      if (R) R->segment<3>(3 * n) += c * D * d;
+      if (tangent) K_.add(n, n, c * D);
     }
   }
   return energy;
@@ -186,9 +198,10 @@ double Mechanics::boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatri
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
     const int n = s.nodes[i];
     const Eigen::Vector3d d = x.col(n) - solid_.reference().col(n);
-    energy += 0.5 * s.stiffness[i] * d.squaredNorm();
-    if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
-    if (K) K->add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
+    const Eigen::Matrix3d D = s.direction(i);
+    energy += 0.5 * s.stiffness[i] * d.dot(D * d);
+    if (R) R->segment<3>(3 * n) += s.stiffness[i] * D * d;
+    if (K) K->add(n, n, s.stiffness[i] * D);
   }
   const auto& contact = constraints_.contact;
   for (std::size_t i = 0; i < contact.nodes.size(); ++i) {
@@ -538,7 +551,8 @@ NewtonReport StaticSolver::newton(Points& x, double lambda) {
 
 NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max) {
   NewtonReport report;
-  const double floor = options_.load_tolerance * load_scale();
+  const double floor =
+      std::max(options_.load_tolerance * load_scale(), options_.absolute_tolerance);
   BlockMatrix& K = problem_.matrix();
   Eigen::VectorXd Rfull;
   auto start = Stopwatch();

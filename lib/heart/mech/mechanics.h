@@ -60,14 +60,26 @@ struct FaceLoad {
   // Quadratic faces (6-node triangles): per triangle its edge nodes (ab, bc, ca); the nodal
   // forces -p int N_a n dA by the degree-4 rule. Empty for linear faces.
   std::vector<std::array<int, 3>> edge_nodes;
+  // The tangent takes only the symmetric part of the load's stiffness: the residual stays
+  // exact, Newton converges linearly (the skew part of an open face's stiffness lives at its
+  // rim and is small against the solid's), and the problem keeps the symmetric factorisations
+  // and their reuse instead of an LU per iteration.
+  bool symmetric_tangent = false;
 };
 
 // Springs to the reference positions, and dashpots beside them (a Robin condition) that act
-// in dynamic steps: the force c (x - x_n) / dt, with potential c/(2 dt) |x - x_n|^2.
+// in dynamic steps: the force c (x - x_n) / dt, with potential c/(2 dt) |x - x_n|^2. With
+// directions, node i's spring and dashpot act through D_i (symmetric, positive semidefinite):
+// the force k D_i (x - X), as a spring normal to a surface does with D_i the area-weighted mean
+// of N N' over the node's triangles.
 struct NodeSprings {
   std::vector<int> nodes;
-  std::vector<double> stiffness;  // N/m per node
-  std::vector<double> damping;    // N s/m per node (empty: none)
+  std::vector<double> stiffness;            // N/m per node
+  std::vector<double> damping;              // N s/m per node (empty: none)
+  std::vector<Eigen::Matrix3d> directions;  // per node (empty: all directions, D_i = I)
+  Eigen::Matrix3d direction(std::size_t i) const {
+    return directions.empty() ? Eigen::Matrix3d::Identity() : directions[i];
+  }
 };
 
 // Backward Euler inertia for one time step: the incremental potential
@@ -100,6 +112,9 @@ struct NewtonOptions {
   // |R| <= tol F, F the size of the loads (|R| at the reference positions, lambda 0 and 1):
   // converged whatever R_0 was.
   double load_tolerance = 1e-11;
+  // |R| <= this (N) is converged too: a floor given by the caller where the loads change over
+  // a run and their size at the start says nothing (dynamic problems, from their waveforms).
+  double absolute_tolerance = 0;
   int max_iterations = 25;
   int max_step_cuts = 8;
   // Conjugate gradients preconditioned by the last factorisation before refactorising: at most
@@ -158,9 +173,13 @@ class Mechanics {
   std::vector<FaceLoad>& face_loads() { return faces_; }
   Ramp& active_scale() { return active_; }  // multiplies the solid's active tension
   void set_inertia(const Inertia* inertia) { inertia_ = inertia; }  // nullptr: static
-  bool symmetric() const { return faces_.empty(); }
+  bool symmetric() const {
+    for (const auto& f : faces_)
+      if (!f.symmetric_tangent) return false;
+    return true;
+  }
   // The energy is exact (no active fibre stress law without one): the line search may use it.
-  bool conservative() const { return symmetric() && solid_.conservative(); }
+  bool conservative() const { return faces_.empty() && solid_.conservative(); }
   const SolidBody& solid() const { return solid_; }
   // The energy stored in the springs and the contact penalty at x.
   double boundary_energy(const Points& x) const { return boundary_terms(x, nullptr, nullptr); }

@@ -44,12 +44,13 @@ Eigen::Matrix<double, 3, 10> cell_positions(const Points& x, const QuadraticTet&
 
 QuadraticSolid::QuadraticSolid(const QuadraticMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
                                std::vector<Eigen::Matrix3d> frames, double bulk_modulus,
-                               PressureIterate pressure)
+                               PressureIterate pressure, VolumetricForm volumetric)
     : mesh_(mesh),
       law_(std::move(law)),
       frames_(std::move(frames)),
       bulk_modulus_(bulk_modulus),
-      pressure_(pressure) {
+      pressure_(pressure),
+      volumetric_(volumetric) {
   const std::size_t nc = mesh.cells.size();
   if (!(bulk_modulus > 0)) fail_input("the bulk modulus K must be positive");
   if (frames_.size() == 4 * nc && nc > 0)
@@ -99,7 +100,7 @@ double QuadraticSolid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMa
           blocks_[100 * c + 10 * a + b] = K->block(mesh_.cells[c][a], mesh_.cells[c][b]);
     cached_for_ = K->pattern_id();
   }
-  const Volumetric vol{bulk_modulus_};
+  const Volumetric vol{bulk_modulus_, volumetric_};
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
   static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
   inverted_cell_ = -1;

@@ -32,7 +32,8 @@ class QuadraticSolid final : public SolidBody {
   // FibreSampling::points). InputError for an inverted or degenerate cell or a bad K.
   QuadraticSolid(const QuadraticMesh& mesh, std::shared_ptr<const IsochoricLaw> law,
                  std::vector<Eigen::Matrix3d> frames, double bulk_modulus,
-                 PressureIterate pressure = PressureIterate::mixed);
+                 PressureIterate pressure = PressureIterate::mixed,
+                 VolumetricForm volumetric = VolumetricForm::quadratic);
 
   int nodes() const override { return static_cast<int>(mesh_.points.cols()); }
   const Points& reference() const override { return mesh_.points; }
@@ -60,6 +61,7 @@ class QuadraticSolid final : public SolidBody {
   mutable std::uint64_t cached_for_ = 0;
   mutable int inverted_cell_ = -1;
   PressureIterate pressure_;
+  VolumetricForm volumetric_;
   mutable VolumeLinearisation<10> linearisation_;  // the last tangent's, for the mixed iterate
   // Per-cell forces and tangents of one chunk of cells, between evaluation and scatter.
   using Vec30 = Eigen::Matrix<double, 30, 1>;

@@ -26,23 +26,36 @@ TetGeometry reference_geometry(const Eigen::Matrix<double, 3, 4>& X, std::size_t
 }
 
 std::vector<Eigen::Matrix3d> fibre_frames(const TetMesh& mesh, const std::string& source,
-                                          FibreSampling sampling) {
+                                          FibreSampling sampling, bool need_sheet) {
   const bool points = sampling == FibreSampling::points;
   const int per_cell = points ? 4 : 1;
-  const auto& f = require_array(mesh.cell_data, points ? "fibre_points" : "fibre", 3 * per_cell,
-                                mesh.tets.size(), source);
+  const char* fibre_name = points ? "fibre_points" : "fibre";
+  const char* sheet_name = points ? "sheet_points" : "sheet";
+  const auto& f = require_array(mesh.cell_data, fibre_name, 3 * per_cell, mesh.tets.size(), source);
+  const DataArray* sheet = nullptr;
+  if (need_sheet || mesh.cell_data.count(sheet_name))
+    sheet = &require_array(mesh.cell_data, sheet_name, 3 * per_cell, mesh.tets.size(), source);
   std::vector<Eigen::Matrix3d> frames(mesh.tets.size() * per_cell);
   for (std::size_t k = 0; k < frames.size(); ++k) {
+    auto where = [&] {
+      return points ? fmt::format("cell {}, point {}", k / 4, k % 4) : fmt::format("cell {}", k);
+    };
     const Eigen::Vector3d a(f.values[3 * k], f.values[3 * k + 1], f.values[3 * k + 2]);
-    if (!(a.norm() > 0)) {
-      if (points) fail_input("{}: fibre_points of cell {}, point {} is zero", source, k / 4, k % 4);
-      fail_input("{}: fibre of cell {} is zero", source, k);
-    }
+    if (!(a.norm() > 0)) fail_input("{}: {} of {} is zero", source, fibre_name, where());
     const Eigen::Vector3d e = a.normalized();
-    const Eigen::Vector3d s = e.unitOrthogonal(), n = e.cross(s);
+    Eigen::Vector3d s = e.unitOrthogonal();
+    if (sheet) {
+      // The sheet made orthogonal to the fibre (Gram-Schmidt).
+      const Eigen::Vector3d b(sheet->values[3 * k], sheet->values[3 * k + 1],
+                              sheet->values[3 * k + 2]);
+      const Eigen::Vector3d o = b - b.dot(e) * e;
+      if (!(o.norm() > 1e-6 * b.norm()) || !(b.norm() > 0))
+        fail_input("{}: {} of {} is zero or along the fibre", source, sheet_name, where());
+      s = o.normalized();
+    }
     frames[k].row(0) = e;
     frames[k].row(1) = s;
-    frames[k].row(2) = n;
+    frames[k].row(2) = e.cross(s);
   }
   return frames;
 }
@@ -147,7 +160,7 @@ std::vector<double> Solid::fibre_strains(const Points& x) const {
 double Solid::stored_energy(const Points& x) const {
   const bool nodal = options_.volume == VolumeTreatment::nodal;
   const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
-  const Volumetric vol{options_.bulk_modulus};
+  const Volumetric vol{options_.bulk_modulus, options_.volumetric};
   static const Eigen::Matrix3d kNoFrame = Eigen::Matrix3d::Identity();
   std::vector<double> vn(nodal ? nodes() : 0, 0.0);
   double energy = 0;
@@ -214,7 +227,7 @@ void Solid::linearised_pressures(const Points& x, std::vector<double>& cell,
   const std::size_t nc = mesh_.tets.size();
   const bool nodal = options_.volume == VolumeTreatment::nodal;
   const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
-  const Volumetric vol{options_.bulk_modulus};
+  const Volumetric vol{options_.bulk_modulus, options_.volumetric};
   std::vector<double> v(nc);
   parallel_for(nc, [&](std::size_t begin, std::size_t end) {
     for (std::size_t c = begin; c < end; ++c) v[c] = linearisation_.volume(c, mesh_.tets[c], x);
@@ -236,7 +249,7 @@ double Solid::evaluate(const Points& x, Eigen::VectorXd* force, BlockMatrix* K,
   const bool nodal = options_.volume == VolumeTreatment::nodal;
   // Weights of the element and nodal volumetric energies.
   const double ew = nodal ? options_.element_fraction : 1.0, nw = nodal ? 1 - ew : 0.0;
-  const Volumetric vol{options_.bulk_modulus};
+  const Volumetric vol{options_.bulk_modulus, options_.volumetric};
   const Eigen::Matrix3d I3 = Eigen::Matrix3d::Identity();
   std::atomic<bool> invalid{false};
   inverted_cell_ = -1;

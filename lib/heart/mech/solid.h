@@ -39,11 +39,12 @@ class FibreStress {
 
 struct SolidOptions {
   VolumeTreatment volume = VolumeTreatment::nodal;
-  double bulk_modulus = 0;  // K of U(J) = K/2 (J - 1)^2, Pa
+  double bulk_modulus = 0;  // K of U(J), Pa
   // nodal only: the share of the volumetric energy kept per element, which stiffens the
   // nodal-pressure tetrahedron's soft modes (0: pure Bonet-Burton).
   double element_fraction = 0;
   PressureIterate pressure = PressureIterate::mixed;
+  VolumetricForm volumetric = VolumetricForm::quadratic;  // U(J): heart/mech/material.h
 };
 
 // Where a solid takes its fibres: one per cell (the cell array `fibre`), or one per point of
@@ -51,11 +52,15 @@ struct SolidOptions {
 // heart/mesh/tet_quadrature.h in components 3q..3q+2), for the quadratic solid.
 enum class FibreSampling { cells, points };
 
-// Frames with the fibre (normalised) as their first row and any orthonormal completion (the
-// transversely isotropic laws and the fibre stress need no more): per cell, or per point at
-// 4 c + q. InputError naming `source` for a missing array or a zero fibre.
+// Frames with the fibre (normalised) as their first row, the sheet (the cell array `sheet`, or
+// `sheet_points`, made orthogonal to the fibre) as the second and their cross product as the
+// third; without a sheet array, any orthonormal completion (the transversely isotropic laws and
+// the fibre stress need no more). Per cell, or per point at 4 c + q. InputError naming
+// `source` for a missing array (the sheet's only if need_sheet), a zero fibre or a sheet along
+// the fibre.
 std::vector<Eigen::Matrix3d> fibre_frames(const TetMesh& mesh, const std::string& source,
-                                          FibreSampling sampling = FibreSampling::cells);
+                                          FibreSampling sampling = FibreSampling::cells,
+                                          bool need_sheet = false);
 
 class Solid final : public SolidBody {
  public:

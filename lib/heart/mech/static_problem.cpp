@@ -106,9 +106,55 @@ std::vector<Triangle> tagged_triangles(const SurfaceMesh& s, int tag, Eigen::Ind
   return out;
 }
 
-}  // namespace
+// The switch of a Bestel waveform (heart/mech/bestel_waveform.h).
+BestelSwitch read_switch(Reader& r) {
+  BestelSwitch s;
+  s.t_sys = r.quantity("t_sys", "s", -100, 100);
+  s.t_dias = r.quantity("t_dias", "s", -100, 100);
+  s.gamma = r.quantity("gamma", "ms", 1e-6, 1e6);
+  s.a_max = r.quantity("alpha_max", "1/s", -1e6, 1e6);
+  s.a_min = r.quantity("alpha_min", "1/s", -1e6, 1e6);
+  if (!(s.t_dias > s.t_sys)) fail_input("{}: t_dias must come after t_sys", r.source());
+  return s;
+}
 
-namespace {
+DynamicSettings read_dynamics(const YAML::Node& node, const std::string& source) {
+  Reader d(node, source, "dynamics.");
+  DynamicSettings ds;
+  ds.duration = d.quantity("duration", "s", 1e-6, 100);
+  ds.step = d.quantity("step", "ms", 1e-6, 1e4);
+  ds.output_interval = d.quantity("output_interval", "ms", 1e-6, 1e6, ds.step);
+  ds.density = d.quantity("density", "kg/m^3", 1e-6, 1e6);
+  ds.viscosity = d.quantity("viscosity", "Pa*s", 0, 1e9, 0.0);
+  if (d.has("scheme")) ds.order = d.text("scheme", {"bdf2", "backward_euler"}) == "bdf2" ? 2 : 1;
+  auto whole = [](double a, double b) {
+    const double r = a / b;
+    return std::abs(r - std::round(r)) < 1e-9 * std::max(1.0, r);
+  };
+  if (!whole(ds.output_interval, ds.step) || !whole(ds.duration, ds.output_interval))
+    fail_input(
+        "{}: 'dynamics.output_interval' ({} s) must be a whole number of steps ({} s) and the "
+        "duration ({} s) a whole number of output intervals",
+        source, ds.output_interval, ds.step, ds.duration);
+  if (d.has("face_pressure")) {
+    Reader r(d.node("face_pressure"), source, "dynamics.face_pressure.");
+    BestelPressure bp;
+    bp.s = read_switch(r);
+    bp.alpha_pre = r.quantity("alpha_pre", "1/s", -1e6, 1e6);
+    bp.alpha_mid = r.quantity("alpha_mid", "1/s", -1e6, 1e6);
+    bp.sigma_pre = r.quantity("sigma_pre", "kPa", -1e3, 1e3);
+    bp.sigma_mid = r.quantity("sigma_mid", "kPa", -1e3, 1e3);
+    ds.face_pressure = bp;
+  }
+  if (d.has("active_tension")) {
+    Reader r(d.node("active_tension"), source, "dynamics.active_tension.");
+    BestelActivation ba;
+    ba.s = read_switch(r);
+    ba.sigma0 = r.quantity("sigma0", "kPa", -1e4, 1e4);
+    ds.active_tension = ba;
+  }
+  return ds;
+}
 
 StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
   StaticProblem p;
@@ -116,8 +162,19 @@ StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
   Reader top(root, source, "");
   {
     Reader m(top.node("material"), source, "material.");
-    p.law = m.text("law", {"guccione", "mooney_rivlin"});
-    if (p.law == "guccione") {
+    p.law = m.text("law", {"guccione", "mooney_rivlin", "holzapfel_ogden"});
+    if (p.law == "holzapfel_ogden") {
+      auto& h = p.holzapfel_ogden;
+      h.a = m.quantity("a", "kPa", 1e-9, 1e6);
+      h.b = m.quantity("b", "1", 1e-6, 1e3);
+      h.af = m.quantity("af", "kPa", 0, 1e6);
+      h.bf = m.quantity("bf", "1", 1e-6, 1e3);
+      h.as = m.quantity("as", "kPa", 0, 1e6);
+      h.bs = m.quantity("bs", "1", 1e-6, 1e3);
+      h.afs = m.quantity("afs", "kPa", 0, 1e6);
+      h.bfs = m.quantity("bfs", "1", 1e-6, 1e3);
+      h.k = m.quantity("k", "1", 0, 1e4, 100.0);
+    } else if (p.law == "guccione") {
       p.C = m.quantity("C", "kPa", 1e-6, 1e6);
       p.bf = m.quantity("bf", "1", 0, 1e3);
       p.bt = m.quantity("bt", "1", 0, 1e3);
@@ -133,6 +190,9 @@ StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
                                                                        : VolumeTreatment::element;
     p.bulk_modulus = v.quantity("K", "kPa", 1e-6, 1e9);
     p.element_fraction = v.quantity("element_fraction", "1", 0, 1, 0.0);
+    if (v.has("energy"))
+      p.volumetric = v.text("energy", {"quadratic", "st91"}) == "st91" ? VolumetricForm::log
+                                                                       : VolumetricForm::quadratic;
     if (v.has("pressure"))
       p.pressure = v.text("pressure", {"mixed", "displacement"}) == "mixed"
                        ? PressureIterate::mixed
@@ -183,16 +243,27 @@ StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
     const YAML::Node n = list("springs");
     for (std::size_t i = 0; i < n.size(); ++i) {
       Reader f(n[i], source, fmt::format("springs[{}].", i));
-      const int tag = f.integer("tag", 1, 1000);
-      p.springs.emplace_back(tag, f.quantity("stiffness", "kPa/mm", 0, 1e9));
+      SurfaceSprings sp;
+      sp.tag = f.integer("tag", 1, 1000);
+      sp.stiffness = f.quantity("stiffness", "kPa/mm", 0, 1e9);
+      sp.damping = f.quantity("damping", "Pa*s/m", 0, 1e12, 0.0);
+      if (f.has("direction")) sp.normal = f.text("direction", {"all", "normal"}) == "normal";
+      p.springs.push_back(sp);
     }
   }
   if (p.fixed_tags.empty() && p.fixed_components.empty() && p.springs.empty())
     fail_input("{}: nothing holds the body: give 'fixed', 'fixed_components' or 'springs'", source);
   if (top.has("cavity")) p.cavity_tag = top.integer("cavity", 1, 1000);
   if (top.has("face")) p.face_tag = top.integer("face", 1, 1000);
-  const YAML::Node stages = top.node("stages");
-  if (!stages.IsSequence() || stages.size() == 0)
+  if (top.has("dynamics")) {
+    if (top.has("stages")) fail_input("{}: give 'stages' (static) or 'dynamics', not both", source);
+    p.dynamics = read_dynamics(top.node("dynamics"), source);
+    p.face_symmetric_tangent = true;
+  }
+  if (top.has("face_tangent"))
+    p.face_symmetric_tangent = top.text("face_tangent", {"full", "symmetric"}) == "symmetric";
+  const YAML::Node stages = p.dynamics ? YAML::Node(YAML::NodeType::Sequence) : top.node("stages");
+  if (!p.dynamics && (!stages.IsSequence() || stages.size() == 0))
     fail_input("{}: 'stages' must be a non-empty list", source);
   for (std::size_t i = 0; i < stages.size(); ++i) {
     Reader s(stages[i], source, fmt::format("stages[{}].", i));
@@ -238,6 +309,17 @@ StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
       if (s.face_pressure != 0) fail_input("{}: a face pressure needs 'face' (a tag)", source);
   if (p.quadratic && !p.springs.empty())
     fail_input("{}: 'springs' are not available with 'element: quadratic'", source);
+  if (p.dynamics) {
+    if (p.quadratic)
+      fail_input("{}: 'dynamics' takes 'element: linear' (a lumped mass and the viscosity)",
+                 source);
+    if (p.dynamics->face_pressure && p.face_tag == 0)
+      fail_input("{}: 'dynamics.face_pressure' needs 'face' (a tag)", source);
+  } else {
+    for (const auto& sp : p.springs)
+      if (sp.damping != 0)
+        fail_input("{}: spring damping (tag {}) acts in 'dynamics' problems only", source, sp.tag);
+  }
   return p;
 }
 
@@ -255,38 +337,43 @@ StaticProblem read_static_problem(const std::filesystem::path& path) {
   return parse_static_problem(text, path.string());
 }
 
-StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
-                                const SurfaceMesh& surfaces, const std::string& source,
-                                const Points* initial) {
+ProblemSetup setup_problem(const StaticProblem& p, const TetMesh& mesh, const SurfaceMesh& surfaces,
+                           const std::string& source) {
   std::shared_ptr<IsochoricLaw> law;
   if (p.law == "guccione")
     law = std::make_shared<Guccione>(p.C, p.bf, p.bt, p.bfs);
+  else if (p.law == "holzapfel_ogden")
+    law = std::make_shared<HolzapfelOgden>(p.holzapfel_ogden);
   else
     law = std::make_shared<MooneyRivlin>(p.c1, p.c2);
-  bool active = false;
+  bool active = p.dynamics && p.dynamics->active_tension;
   for (const auto& s : p.stages) active = active || s.active_tension != 0;
-  const bool isotropic = p.law != "guccione" || (p.bf == p.bt && p.bt == p.bfs);
+  const bool isotropic =
+      p.law == "mooney_rivlin" || (p.law == "guccione" && p.bf == p.bt && p.bt == p.bfs);
   std::vector<Eigen::Matrix3d> frames;
   if (!isotropic || active)
-    frames = fibre_frames(mesh, source, p.fibres);
+    frames = fibre_frames(mesh, source, p.fibres, p.law == "holzapfel_ogden");
   else
     frames.assign(mesh.tets.size(), Eigen::Matrix3d::Identity());
   // The solid, and the nodes of a surface triangle on it (with the edge nodes when quadratic).
-  std::optional<QuadraticMesh> quadratic;
-  std::unique_ptr<SolidBody> solid;
+  ProblemSetup setup;
+  auto& quadratic = setup.quadratic;
   const std::vector<double> unit_tension(mesh.tets.size(), 1.0);
   if (p.quadratic) {
     quadratic = quadratic_mesh(mesh);
-    auto q = std::make_unique<QuadraticSolid>(*quadratic, law, frames, p.bulk_modulus, p.pressure);
+    auto q = std::make_unique<QuadraticSolid>(*quadratic, law, frames, p.bulk_modulus, p.pressure,
+                                              p.volumetric);
     if (active) q->set_active_tension(unit_tension);
-    solid = std::move(q);
+    setup.solid = std::move(q);
   } else {
     auto l = std::make_unique<Solid>(
         mesh, law, frames,
-        SolidOptions{p.treatment, p.bulk_modulus, p.element_fraction, p.pressure});
+        SolidOptions{p.treatment, p.bulk_modulus, p.element_fraction, p.pressure, p.volumetric});
     if (active) l->set_active_tension(unit_tension);
-    solid = std::move(l);
+    setup.linear = l.get();
+    setup.solid = std::move(l);
   }
+  const SolidBody& solid = *setup.solid;
   auto triangle_nodes = [&](const Triangle& t) {
     std::vector<int> nodes(t.begin(), t.end());
     if (quadratic) {
@@ -299,7 +386,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
     return nodes;
   };
   Constraints cons;
-  cons.fixed.assign(3 * static_cast<std::size_t>(solid->nodes()), 0);
+  cons.fixed.assign(3 * static_cast<std::size_t>(solid.nodes()), 0);
   for (int tag : p.fixed_tags)
     for (const auto& t : tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"))
       for (int a : triangle_nodes(t))
@@ -309,11 +396,25 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
       for (int a : triangle_nodes(t))
         for (int i = 0; i < 3; ++i)
           if (held[i]) cons.fixed[3 * a + i] = 1;
-  for (const auto& [tag, k] : p.springs) {
-    const NodeAreas a =
-        node_areas(mesh, tagged_triangles(surfaces, tag, mesh.points.cols(), source + " surfaces"));
-    cons.springs.nodes.insert(cons.springs.nodes.end(), a.nodes.begin(), a.nodes.end());
-    for (double A : a.area) cons.springs.stiffness.push_back(k * A);
+  auto& springs = cons.springs;
+  const bool directed =
+      std::any_of(p.springs.begin(), p.springs.end(), [](const auto& s) { return s.normal; });
+  const bool damped =
+      std::any_of(p.springs.begin(), p.springs.end(), [](const auto& s) { return s.damping > 0; });
+  for (const auto& sp : p.springs) {
+    const NodeAreas a = node_areas(
+        mesh, tagged_triangles(surfaces, sp.tag, mesh.points.cols(), source + " surfaces"));
+    springs.nodes.insert(springs.nodes.end(), a.nodes.begin(), a.nodes.end());
+    for (std::size_t i = 0; i < a.nodes.size(); ++i) {
+      springs.stiffness.push_back(sp.stiffness * a.area[i]);
+      if (damped) springs.damping.push_back(sp.damping * a.area[i]);
+      // A normal spring acts along the node's area-weighted normal, as a lumped
+      // k (u.N)(w.N) dA does.
+      if (directed)
+        springs.directions.push_back(sp.normal
+                                         ? Eigen::Matrix3d(a.normal[i] * a.normal[i].transpose())
+                                         : Eigen::Matrix3d::Identity());
+    }
   }
   std::vector<CavityLoad> cavities;
   std::vector<FaceLoad> faces;
@@ -328,6 +429,7 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
   }
   if (p.face_tag) {
     FaceLoad face{tagged_triangles(surfaces, p.face_tag, mesh.points.cols(), "surfaces"), {}, {}};
+    face.symmetric_tangent = p.face_symmetric_tangent;
     if (quadratic)
       for (const auto& t : face.triangles) {
         const std::vector<int> q = triangle_nodes(t);
@@ -335,7 +437,17 @@ StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
       }
     faces.push_back(std::move(face));
   }
-  Mechanics mech(*solid, cons, cavities, faces);
+  setup.mechanics = std::make_unique<Mechanics>(solid, cons, cavities, faces);
+  return setup;
+}
+
+StaticResult run_static_problem(const StaticProblem& p, const TetMesh& mesh,
+                                const SurfaceMesh& surfaces, const std::string& source,
+                                const Points* initial) {
+  if (p.dynamics) fail_input("{}: a dynamic problem (heart-simulate --dynamic)", p.source);
+  ProblemSetup setup = setup_problem(p, mesh, surfaces, source);
+  const auto& quadratic = setup.quadratic;
+  Mechanics& mech = *setup.mechanics;
   // Probes: nearest nodes.
   std::vector<int> probe_nodes;
   for (const auto& [name, q] : p.probes) {

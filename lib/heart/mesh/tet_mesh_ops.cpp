@@ -1,5 +1,7 @@
 #include "heart/mesh/tet_mesh_ops.h"
 
+#include <limits>
+
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
@@ -31,6 +33,29 @@ TetGeometry tet_geometry(const Eigen::Matrix<double, 3, 4>& X) {
   g.grad.row(0) = -Di.colwise().sum();
   g.volume = D.determinant() / 6;
   return g;
+}
+
+PointLocation locate_point(const Points& x, const std::vector<Tetrahedron>& tets,
+                           const Eigen::Vector3d& p) {
+  PointLocation best;
+  double best_min = -std::numeric_limits<double>::infinity();
+  for (std::size_t c = 0; c < tets.size(); ++c) {
+    const Eigen::Matrix<double, 3, 4> X = cell_positions(x, tets[c]);
+    // Quick rejection by the bounding box, grown by the cell's own size.
+    const Eigen::Vector3d lo = X.rowwise().minCoeff(), hi = X.rowwise().maxCoeff();
+    const double pad = (hi - lo).maxCoeff();
+    if (((p - lo).array() < -pad).any() || ((p - hi).array() > pad).any()) continue;
+    const TetGeometry g = tet_geometry(X);
+    Eigen::Vector4d l = g.grad * (p - X.col(0));
+    l[0] = 1 - l[1] - l[2] - l[3];
+    if (l.minCoeff() > best_min) {
+      best_min = l.minCoeff();
+      best.cell = static_cast<int>(c);
+      best.weights = l;
+    }
+  }
+  best.outside = best_min < 0 ? -best_min : 0;
+  return best;
 }
 
 void orient_positively(const Points& x, std::vector<Tetrahedron>& tets) {

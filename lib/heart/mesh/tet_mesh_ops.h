@@ -21,6 +21,17 @@ struct TetGeometry {
 };
 TetGeometry tet_geometry(const Eigen::Matrix<double, 3, 4>& X);
 
+// The cell of `tets` that holds point p and p's barycentric coordinates in it; where no cell
+// holds it, the cell whose smallest barycentric coordinate is largest (the nearest, for a
+// point just outside a curved boundary). `outside` is then that coordinate's deficit (> 0).
+struct PointLocation {
+  int cell = -1;
+  Eigen::Vector4d weights = Eigen::Vector4d::Zero();
+  double outside = 0;
+};
+PointLocation locate_point(const Points& x, const std::vector<Tetrahedron>& tets,
+                           const Eigen::Vector3d& p);
+
 // Swaps two vertices of every negatively oriented tetrahedron.
 void orient_positively(const Points& x, std::vector<Tetrahedron>& tets);
 

@@ -1,10 +1,14 @@
 #include "heart/phantom/benchmarks.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
+#include "heart/fibres/laplace.h"
 #include "heart/mesh/tet_mesh_ops.h"
 #include "heart/mesh/tet_quadrature.h"
 #include "heart/phantom/ellipsoid.h"
@@ -70,6 +74,88 @@ TaggedMesh land_ellipsoid(int n, int layers, bool mirrored, double endo_angle, d
   }
   out.mesh.cell_data["fibre"] = std::move(fibre);
   out.mesh.cell_data["fibre_points"] = std::move(fibre_points);
+  return out;
+}
+
+namespace {
+
+// The benchmark's fibre f and sheet n0 at x (benchmark frame, metres) for the wall coordinate t.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> arostica_fibre(const Eigen::Vector3d& x, double t) {
+  using units::mm;
+  const double rl = (90 + 7 * t) * mm, rs = (25 + 10 * t) * mm;
+  const double mu = std::atan2(std::hypot(x.y(), x.z()) / rs, x.x() / rl);
+  const double th = M_PI - std::atan2(x.z(), -x.y());
+  const Eigen::Vector3d e_mu = Eigen::Vector3d(-rl * std::sin(mu), rs * std::cos(mu) * std::cos(th),
+                                               rs * std::cos(mu) * std::sin(th))
+                                   .normalized();
+  const Eigen::Vector3d e_th(0, -std::sin(th), std::cos(th));
+  const double a = (-60 + 120 * t) * M_PI / 180;
+  const Eigen::Vector3d f = (std::sin(a) * e_mu + std::cos(a) * e_th).normalized();
+  const Eigen::Vector3d s0 = e_mu.cross(e_th).normalized();
+  return {f, f.cross(s0).normalized()};
+}
+
+}  // namespace
+
+TaggedMesh arostica_ellipsoid(int n) {
+  using units::mm;
+  if (n < 1) fail_input("--resolution must be at least 1");
+  // Built with the long axis z (ellipsoid_shell's), then turned to the benchmark's x by the
+  // cyclic map (x, y, z) -> (z, x, y), a rotation.
+  Shell shell;
+  shell.endo = {25 * mm, 90 * mm, 90 * mm * 5 / 17};
+  shell.epi = {35 * mm, 97 * mm, 97 * mm * 5 / 20};
+  ShellMesh s = ellipsoid_shell(shell, 24 * n, 12 * n, 2 * n);
+  TaggedMesh out;
+  out.mesh = std::move(s.mesh);
+  Points p(3, out.mesh.points.cols());
+  p.row(0) = out.mesh.points.row(2);
+  p.row(1) = out.mesh.points.row(0);
+  p.row(2) = out.mesh.points.row(1);
+  out.mesh.points = p;
+  out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
+  std::vector<Triangle> tris;
+  std::vector<int> tags;
+  for (const auto& [faces, tag] :
+       {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
+    for (const auto& t : *faces) tris.push_back(t), tags.push_back(tag);
+  out.surfaces = extract_surface(out.mesh.points, tris, tags);
+  // The wall coordinate: Laplace with 0 on the endocardium, 1 on the epicardium.
+  std::vector<std::pair<int, double>> dirichlet;
+  std::vector<char> seen(out.mesh.points.cols(), 0);
+  for (const auto& [faces, value] : {std::pair{&s.endo, 0.0}, std::pair{&s.epi, 1.0}})
+    for (const auto& t : *faces)
+      for (int a : t)
+        if (!seen[a]) seen[a] = 1, dirichlet.emplace_back(a, value);
+  const std::vector<double> wall = solve_laplace(out.mesh, dirichlet);
+  DataArray fibre{3, false, {}}, sheet{3, false, {}}, fibre_points{12, false, {}},
+      sheet_points{12, false, {}};
+  auto put = [](DataArray& d, const Eigen::Vector3d& v) {
+    d.values.insert(d.values.end(), {v.x(), v.y(), v.z()});
+  };
+  for (const auto& t : out.mesh.tets) {
+    Eigen::Matrix<double, 3, 4> v;
+    for (int a = 0; a < 4; ++a) v.col(a) = out.mesh.points.col(t[a]);
+    double tc = 0;
+    for (int a : t) tc += wall[a] / 4;
+    const auto [f, sh] = arostica_fibre(v.rowwise().mean(), tc);
+    put(fibre, f);
+    put(sheet, sh);
+    const Eigen::Matrix<double, 3, 4> q = tet_rule4_points(v);
+    for (int k = 0; k < 4; ++k) {
+      double l[4];
+      tet_rule4_barycentric(k, l);
+      double tq = 0;
+      for (int a = 0; a < 4; ++a) tq += l[a] * wall[t[a]];
+      const auto [fq, sq] = arostica_fibre(q.col(k), tq);
+      put(fibre_points, fq);
+      put(sheet_points, sq);
+    }
+  }
+  out.mesh.cell_data["fibre"] = std::move(fibre);
+  out.mesh.cell_data["sheet"] = std::move(sheet);
+  out.mesh.cell_data["fibre_points"] = std::move(fibre_points);
+  out.mesh.cell_data["sheet_points"] = std::move(sheet_points);
   return out;
 }
 

@@ -28,6 +28,21 @@ struct TaggedMesh {
 TaggedMesh land_ellipsoid(int resolution, int layers = 0, bool mirrored = false,
                           double endo_angle_deg = 90, double epi_angle_deg = -90);
 
+// Arostica et al. 2025, the monoventricular problem of the cardiac elastodynamics benchmark,
+// in the benchmark's frame: the long axis x, the apex towards -x (endocardium r_s 25, r_l 90 mm
+// truncated at mu = -acos(5/17), x = 26.47 mm; epicardium r_s 35, r_l 97 mm truncated at
+// -acos(5/20), x = 24.25 mm; the base the cone between the two rims). `resolution` N gives
+// 2 N transmural layers, 24 N cells around and 12 N from apex to base (3312, 27072 and 92016
+// tetrahedra at N = 1, 2, 3).
+// Fibres (cell arrays `fibre`, `sheet`, and `fibre_points`, `sheet_points` at the points of
+// the quadratic cell's rule) as the benchmark defines them: t the Laplace solution (0 on the
+// endocardium, 1 on the epicardium), r_s(t), r_l(t) linear in t, (mu, theta) the prolate
+// coordinates of the point, e_mu and e_theta their unit tangents, the helix angle
+// alpha = -60 + 120 t deg, f = sin(alpha) e_mu + cos(alpha) e_theta; the transmural
+// s0 = e_mu x e_theta and `sheet` = f x s0, the in-wall cross-fibre direction that the law's
+// second family takes (the benchmark's n0). Surface tags 1 endocardium, 3 epicardium, 4 base.
+TaggedMesh arostica_ellipsoid(int resolution);
+
 // Land et al. 2015, problem 1: the beam [0, 10] x [0, 1] x [0, 1] mm as a slab of `spacing`
 // with fibres along x. Surface tags: 1 the clamped face x = 0, 2 the pressurised bottom face
 // z = 0, 3 the rest of the boundary.

@@ -59,7 +59,8 @@ ShellMesh ellipsoid_shell(const Shell& shell, int nc, int nl, int nt, bool mirro
   for (int j = 0; j <= nt; ++j) {
     const double f = static_cast<double>(j) / nt;
     TruncatedEllipsoid e{(1 - f) * shell.endo.r_short + f * shell.epi.r_short,
-                         (1 - f) * shell.endo.r_long + f * shell.epi.r_long, shell.endo.base_z};
+                         (1 - f) * shell.endo.r_long + f * shell.epi.r_long,
+                         (1 - f) * shell.endo.base_z + f * shell.epi.base_z};
     const SurfaceMesh s = ellipsoid_surface(e, nc, nl);
     if (j == 0) layer_tris = s.triangles;
     out.mesh.points.middleCols(j * per_layer, per_layer) = s.points.colwise() + shell.offset;

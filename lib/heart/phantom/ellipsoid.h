@@ -20,6 +20,8 @@ double enclosed_volume(const TruncatedEllipsoid& e);
 // Normals point outward (away from the long axis). Open at the base.
 SurfaceMesh ellipsoid_surface(const TruncatedEllipsoid& e, int circumferential, int longitudinal);
 
+// The layers between endo and epi interpolate the radii and the base height linearly, so that
+// a base higher on the endocardium than on the epicardium gives a conical base.
 struct Shell {
   TruncatedEllipsoid endo, epi;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();  // translation of the whole shell
