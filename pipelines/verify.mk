@@ -48,3 +48,49 @@ $(LAND)/land2015.csv: $(LAND)/p1.csv $(LAND)/p2.csv $(LAND)/p3.csv
 	  $(call LAST,$(LAND)/p2.csv,epi_apex_z_mm,p2_epi_apex_z,$(LAND)/p2_solver.csv); \
 	  $(call LAST,$(LAND)/p3.csv,endo_apex_z_mm,p3_endo_apex_z,$(LAND)/p3_solver.csv); \
 	  $(call LAST,$(LAND)/p3.csv,epi_apex_z_mm,p3_epi_apex_z,$(LAND)/p3_solver.csv); } > $@.tmp && mv $@.tmp $@
+
+# Verification of the dynamics: the Arostica et al. 2025 cardiac elastodynamics benchmark,
+# monoventricle, steps 0A (active stress), 0B (cavity pressure), 1 (both).
+#   make -f Makefile.pipeline verify-arostica [AROSTICA_RESOLUTION=N]
+# -> verification/arostica_step_{0A,0B,1}.csv (time,p0_ux,p0_uy,p0_uz,p1_ux,p1_uy,p1_uz in s and
+#    mm, every 10 ms, the benchmark's frame: long axis x, apex at -x), verification/arostica.csv
+#    (per step and point: the distance to CardioMechanics' published curves, a code inside the
+#    benchmark's cohort; pipelines/curve_error.awk), verification/arostica.png (the curves) and
+#    each run's solver figures beside them. N: heart-phantom --arostica-ellipsoid --resolution
+#    (3312 N^3-ish tetrahedra: 3312, 27072, 92016 at N = 1, 2, 3).
+AROSTICA_RESOLUTION ?= 2
+AROS := $(VERIFY)/arostica_N$(AROSTICA_RESOLUTION)
+AROSTICA_STEPS := 0A 0B 1
+AROSTICA_REF := $(LAND_SAMPLES)/arostica_reference
+.PHONY: verify-arostica
+
+verify-arostica: $(AROS)/arostica.csv $(AROS)/arostica.png
+	cp $(foreach s,$(AROSTICA_STEPS),$(AROS)/arostica_step_$(s).csv) $(AROS)/arostica.png $(VERIFY)/
+	cp $< $(VERIFY)/arostica.csv
+	@cat $(VERIFY)/arostica.csv
+
+$(AROS):
+	mkdir -p $@
+
+$(AROS)/lv.vtu $(AROS)/lv_surfaces.vtp &: | $(AROS)
+	$(BIN)/heart-phantom --arostica-ellipsoid --resolution $(AROSTICA_RESOLUTION) \
+	  -o $(AROS)/lv.vtu --surfaces $(AROS)/lv_surfaces.vtp
+
+$(AROS)/arostica_step_%.csv $(AROS)/step_%_solver.csv: $(LAND_SAMPLES)/arostica_step_%.yaml $(AROS)/lv.vtu $(AROS)/lv_surfaces.vtp
+	$(LAUNCHER) $(BIN)/heart-simulate --dynamic $< --mesh $(AROS)/lv.vtu \
+	  --surfaces $(AROS)/lv_surfaces.vtp -o $(AROS)/arostica_step_$*.csv \
+	  --summary $(AROS)/step_$*_solver.csv
+
+$(AROS)/arostica.csv: $(foreach s,$(AROSTICA_STEPS),$(AROS)/arostica_step_$(s).csv)
+	{ echo step,probe,red,relative_l2,max_difference_mm,peak_mm,reference_peak_mm,wall_s,cells; \
+	  for s in $(AROSTICA_STEPS); do \
+	    w=$$(awk -F, '$$1=="total_s"{printf "%.1f", $$2}' $(AROS)/step_$${s}_solver.csv); \
+	    c=$$(awk -F, '$$1=="tetrahedra"{print $$2}' $(AROS)/step_$${s}_solver.csv); \
+	    awk -F, -v scale_ref=1000 -f $(HEARTCAL)/pipelines/curve_error.awk \
+	      $(AROS)/arostica_step_$$s.csv $(AROSTICA_REF)/cardiomechanics_step_$$s.csv \
+	      | awk -v s=$$s -v w=$$w -v c=$$c 'NR>1{print s "," $$0 "," w "," c}' || exit 2; \
+	  done; } > $@.tmp && mv $@.tmp $@
+
+$(AROS)/arostica.png: $(foreach s,$(AROSTICA_STEPS),$(AROS)/arostica_step_$(s).csv)
+	gnuplot -e "dir='$(AROS)'; ref='$(AROSTICA_REF)'; out='$@.tmp'" \
+	  $(HEARTCAL)/pipelines/arostica.gp && mv $@.tmp $@

@@ -188,12 +188,41 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
       if (R) R->segment<3>(3 * n) += c * D * d;
       if (tangent) K_.add(n, n, c * D);
     }
+    for (const auto& ns : constraints_.normal_springs)
+      if (ns.damping > 0)
+        energy +=
+            normal_spring_terms(ns, ns.damping / in.dt, x, in.x_n, R, tangent ? &K_ : nullptr);
+  }
+  return energy;
+}
+
+double Mechanics::normal_spring_terms(const NormalSprings& ns, double k, const Points& x,
+                                      const Points& rest, Eigen::VectorXd* R, BlockMatrix* K) {
+  double energy = 0;
+  for (std::size_t t = 0; t < ns.triangles.size(); ++t) {
+    const Triangle& tri = ns.triangles[t];
+    const Eigen::Vector3d& N = ns.normal[t];
+    const double w = k * ns.area[t] / 12;
+    double d[3];
+    for (int a = 0; a < 3; ++a) d[a] = (x.col(tri[a]) - rest.col(tri[a])).dot(N);
+    for (int a = 0; a < 3; ++a) {
+      // sum_b (1 + [a = b]) d_b = d_0 + d_1 + d_2 + d_a
+      const double f = w * (d[0] + d[1] + d[2] + d[a]);
+      energy += 0.5 * f * d[a];
+      if (R) R->segment<3>(3 * tri[a]) += f * N;
+      if (K)
+        for (int b = 0; b < 3; ++b)
+          K->add(tri[a], tri[b], Eigen::Matrix3d(w * (a == b ? 2.0 : 1.0) * N * N.transpose()));
+    }
   }
   return energy;
 }
 
 double Mechanics::boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatrix* K) const {
   double energy = 0;
+  for (const auto& ns : constraints_.normal_springs)
+    if (ns.stiffness > 0)
+      energy += normal_spring_terms(ns, ns.stiffness, x, solid_.reference(), R, K);
   const auto& s = constraints_.springs;
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
     const int n = s.nodes[i];

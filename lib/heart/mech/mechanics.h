@@ -97,10 +97,24 @@ struct Inertia {
 // Lumped mass: density times a quarter of each cell's volume on its nodes.
 std::vector<double> lumped_mass(const TetMesh& mesh, double density);
 
+// Springs and dashpots along a surface's normal, integrated consistently over its triangles
+// (a Robin condition k (u.N)(w.N) dA with each triangle's reference normal N): the energy
+// k/2 sum_t A_t/12 sum_ab (1 + [a = b]) (u_a.N_t)(u_b.N_t), u = x - X, and the dashpots' c/dt
+// the same in x - x_n. Lumping it would either free the nodes to slide across the facets' kinks
+// (the mean normal) or hold them harder than the integral does (each facet's normal).
+struct NormalSprings {
+  std::vector<Triangle> triangles;
+  std::vector<Eigen::Vector3d> normal;  // unit, per triangle (reference)
+  std::vector<double> area;             // m^2, per triangle (reference)
+  double stiffness = 0;                 // Pa/m
+  double damping = 0;                   // Pa s/m
+};
+
 struct Constraints {
   std::vector<char> fixed;  // per degree of freedom 3 n + i
   NodeSprings springs;
   NodeContact contact;
+  std::vector<NormalSprings> normal_springs;
 };
 
 struct NewtonOptions {
@@ -186,6 +200,10 @@ class Mechanics {
 
  private:
   double boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatrix* K) const;
+  // The normal springs' (k = stiffness) or dashpots' (k = damping / dt) energy, forces and
+  // tangent for the displacement from `rest` (the reference, or x_n).
+  static double normal_spring_terms(const NormalSprings& ns, double k, const Points& x,
+                                    const Points& rest, Eigen::VectorXd* R, BlockMatrix* K);
   const SolidBody& solid_;
   Constraints constraints_;
   std::vector<CavityLoad> cavities_;

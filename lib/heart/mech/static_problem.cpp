@@ -397,23 +397,31 @@ ProblemSetup setup_problem(const StaticProblem& p, const TetMesh& mesh, const Su
         for (int i = 0; i < 3; ++i)
           if (held[i]) cons.fixed[3 * a + i] = 1;
   auto& springs = cons.springs;
-  const bool directed =
-      std::any_of(p.springs.begin(), p.springs.end(), [](const auto& s) { return s.normal; });
-  const bool damped =
-      std::any_of(p.springs.begin(), p.springs.end(), [](const auto& s) { return s.damping > 0; });
+  const bool damped = std::any_of(p.springs.begin(), p.springs.end(),
+                                  [](const auto& s) { return s.damping > 0 && !s.normal; });
   for (const auto& sp : p.springs) {
-    const NodeAreas a = node_areas(
-        mesh, tagged_triangles(surfaces, sp.tag, mesh.points.cols(), source + " surfaces"));
+    const auto triangles =
+        tagged_triangles(surfaces, sp.tag, mesh.points.cols(), source + " surfaces");
+    if (sp.normal) {
+      if (quadratic) fail_input("{}: normal springs take linear cells", source);
+      NormalSprings ns;
+      ns.stiffness = sp.stiffness;
+      ns.damping = sp.damping;
+      for (const auto& t : triangles) {
+        const Eigen::Vector3d a = 0.5 * (mesh.points.col(t[1]) - mesh.points.col(t[0]))
+                                            .cross(mesh.points.col(t[2]) - mesh.points.col(t[0]));
+        ns.triangles.push_back(t);
+        ns.area.push_back(a.norm());
+        ns.normal.push_back(a.normalized());  // the sign does not enter: (u.N)^2
+      }
+      cons.normal_springs.push_back(std::move(ns));
+      continue;
+    }
+    const NodeAreas a = node_areas(mesh, triangles);
     springs.nodes.insert(springs.nodes.end(), a.nodes.begin(), a.nodes.end());
     for (std::size_t i = 0; i < a.nodes.size(); ++i) {
       springs.stiffness.push_back(sp.stiffness * a.area[i]);
       if (damped) springs.damping.push_back(sp.damping * a.area[i]);
-      // A normal spring acts along the node's area-weighted normal, as a lumped
-      // k (u.N)(w.N) dA does.
-      if (directed)
-        springs.directions.push_back(sp.normal
-                                         ? Eigen::Matrix3d(a.normal[i] * a.normal[i].transpose())
-                                         : Eigen::Matrix3d::Identity());
     }
   }
   std::vector<CavityLoad> cavities;
