@@ -130,4 +130,15 @@ TEST(Material, SimoTaylorVolumetricEnergy) {
     EXPECT_NEAR((v.U(J + h) - v.U(J - h)) / (2 * h), v.dU(J), 1e-6 * 2e6);
     EXPECT_NEAR((v.dU(J + h) - v.dU(J - h)) / (2 * h), v.d2U(J), 1e-6 * 2e6);
   }
+  // Near J = 1 without cancellation: its series 2 d^2 - 2/3 d^3 + 1/2 d^4 - 2/5 d^5 ..., and the
+  // direct form where that is exact enough; the two branches meet at |d| = 0.1.
+  for (double d : {1e-6, -2e-5, 3e-4}) {
+    const double series =
+        d * d * (2 + d * (-2.0 / 3 + d * (1.0 / 2 + d * (-2.0 / 5 + d * (1.0 / 3)))));
+    EXPECT_NEAR(log_penalty(d), series, 1e-15 * series) << d;
+  }
+  for (double d : {0.3, -0.2, 0.0999999, -0.0999999}) {
+    const double J = 1 + d, direct = J * J - 1 - 2 * std::log(J);
+    EXPECT_NEAR(log_penalty(d), direct, 1e-13 * direct) << d;
+  }
 }

@@ -342,20 +342,16 @@ TEST(Solid, HolzapfelOgdenWithTheSimoTaylorPenalty) {
 }
 
 TEST(Solid, NormalSpringsAndDashpotsInADynamicStep) {
-  // Springs and dashpots through a direction per node (the benchmark's normal Robin
-  // condition on the epicardium): forces and tangent against finite differences, and a
-  // displacement along the plane normal to the direction costs nothing.
+  // The benchmark's normal Robin condition on the epicardium, k (u.N)(w.N) dA integrated over
+  // each triangle: forces and tangent against finite differences in a dynamic step, and a
+  // translation u of the whole mesh costs exactly k/2 sum_t A_t (u.N_t)^2 (nothing along the
+  // triangles), which a node's mean normal does not give.
   Fixture fx;
   const auto& m = fx.land.mesh;
   const Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m),
                     {VolumeTreatment::nodal, 1e6});
-  for (int n = 0; n < m.points.cols(); n += 5) {
-    const Eigen::Vector3d d = Eigen::Vector3d(1, 0.3 * (n % 3), -0.2).normalized();
-    fx.constraints.springs.nodes.push_back(n);
-    fx.constraints.springs.stiffness.push_back(20.0 + n);
-    fx.constraints.springs.damping.push_back(0.5 + 0.01 * n);
-    fx.constraints.springs.directions.push_back(d * d.transpose());
-  }
+  const double k = 1e8, c = 5e3;
+  fx.constraints.normal_springs.push_back(normal_springs(m.points, tagged(fx.land, 3), k, c));
   Mechanics problem(solid, fx.constraints, {}, {});
   Inertia in;
   in.mass = lumped_mass(m, 1000);
@@ -365,13 +361,23 @@ TEST(Solid, NormalSpringsAndDashpotsInADynamicStep) {
   problem.set_inertia(&in);
   check(problem, perturbed(m.points, 2e-4, 13), 1.0);
   problem.set_inertia(nullptr);
-  const int n = 10;
-  const Eigen::Vector3d d = Eigen::Vector3d(1, 0.3 * (n % 3), -0.2).normalized();
+  const NormalSprings& ns = fx.constraints.normal_springs[0];
+  const Eigen::Vector3d u(1e-4, -2e-4, 3e-4);
+  double expected = 0;
+  for (std::size_t t = 0; t < ns.triangles.size(); ++t)
+    expected += 0.5 * k * ns.area[t] * std::pow(u.dot(ns.normal[t]), 2);
   Points x = m.points;
-  x.col(n) += 1e-4 * d.unitOrthogonal();
-  EXPECT_NEAR(problem.boundary_energy(x), 0, 1e-20);
-  x.col(n) += 1e-4 * d;
-  EXPECT_NEAR(problem.boundary_energy(x), 0.5 * (20.0 + n) * 1e-8, 1e-12);
+  x.colwise() += u;
+  EXPECT_NEAR(problem.boundary_energy(x), expected, 1e-12 * expected);
+  // A triangle's nodes moved within its plane: no energy.
+  Constraints one = fx.constraints;
+  one.normal_springs = {normal_springs(m.points, {ns.triangles[0]}, k, c)};
+  const Mechanics single(solid, one, {}, {});
+  x = m.points;
+  for (int a : ns.triangles[0]) x.col(a) += 1e-4 * ns.normal[0].unitOrthogonal();
+  EXPECT_NEAR(single.boundary_energy(x), 0, 1e-22);
+  x.col(ns.triangles[0][0]) += 1e-4 * ns.normal[0];
+  EXPECT_NEAR(single.boundary_energy(x), 0.5 * k * ns.area[0] / 12 * 2 * 1e-8, 1e-20);
 }
 
 TEST(Solid, SymmetricFaceTangentIsTheFullOnesSymmetricPart) {

@@ -106,11 +106,20 @@ double isochoric_response(const IsochoricLaw& law, const Eigen::Matrix3d& C,
 // Volumetric energy per reference volume: the paper's U(J) = K/2 (J - 1)^2 (quadratic), or
 // U(J) = K/4 (J^2 - 1 - 2 ln J) (log, Arostica et al. 2025's penalty; U'' = K at J = 1 too).
 enum class VolumetricForm { quadratic, log };
+// J^2 - 1 - 2 ln J for J = 1 + d, as d^2 + 2 (d - ln(1 + d)) with the bracket's series near
+// d = 0: the direct form loses 1e-8 of its value at |d| ~ 1e-4 to cancellation, which is more
+// than Newton's line search allows the energy near convergence (the search then stalls).
+inline double log_penalty(double d) {
+  if (std::abs(d) >= 0.1) return d * d + 2 * (d - std::log1p(d));
+  double term = d * d, sum = 0;  // d - ln(1 + d) = sum_k>=2 (-1)^k d^k / k
+  for (int k = 2; k < 40 && std::abs(term) > 1e-18 * d * d; ++k, term *= -d) sum += term / k;
+  return d * d + 2 * sum;
+}
 struct Volumetric {
   double K;
   VolumetricForm form = VolumetricForm::quadratic;
   double U(double J) const {
-    if (form == VolumetricForm::log) return 0.25 * K * (J * J - 1 - 2 * std::log(J));
+    if (form == VolumetricForm::log) return 0.25 * K * log_penalty(J - 1);
     return 0.5 * K * (J - 1) * (J - 1);
   }
   double dU(double J) const {

@@ -183,10 +183,9 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
       const int n = s.nodes[i];
       const double c = s.damping[i] / in.dt;
       const Eigen::Vector3d d = x.col(n) - in.x_n.col(n);
-      const Eigen::Matrix3d D = s.direction(i);
-      energy += 0.5 * c * d.dot(D * d);
-      if (R) R->segment<3>(3 * n) += c * D * d;
-      if (tangent) K_.add(n, n, c * D);
+      energy += 0.5 * c * d.squaredNorm();
+      if (R) R->segment<3>(3 * n) += c * d;
+      if (tangent) K_.add(n, n, c * Eigen::Matrix3d::Identity());
     }
     for (const auto& ns : constraints_.normal_springs)
       if (ns.damping > 0)
@@ -194,6 +193,21 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
             normal_spring_terms(ns, ns.damping / in.dt, x, in.x_n, R, tangent ? &K_ : nullptr);
   }
   return energy;
+}
+
+NormalSprings normal_springs(const Points& X, std::vector<Triangle> triangles, double stiffness,
+                             double damping) {
+  NormalSprings ns;
+  ns.stiffness = stiffness;
+  ns.damping = damping;
+  for (const auto& t : triangles) {
+    const Eigen::Vector3d a =
+        0.5 * (X.col(t[1]) - X.col(t[0])).cross(X.col(t[2]) - X.col(t[0]));
+    ns.area.push_back(a.norm());
+    ns.normal.push_back(a.normalized());  // the sign does not enter: (u.N)^2
+  }
+  ns.triangles = std::move(triangles);
+  return ns;
 }
 
 double Mechanics::normal_spring_terms(const NormalSprings& ns, double k, const Points& x,
@@ -227,10 +241,9 @@ double Mechanics::boundary_terms(const Points& x, Eigen::VectorXd* R, BlockMatri
   for (std::size_t i = 0; i < s.nodes.size(); ++i) {
     const int n = s.nodes[i];
     const Eigen::Vector3d d = x.col(n) - solid_.reference().col(n);
-    const Eigen::Matrix3d D = s.direction(i);
-    energy += 0.5 * s.stiffness[i] * d.dot(D * d);
-    if (R) R->segment<3>(3 * n) += s.stiffness[i] * D * d;
-    if (K) K->add(n, n, s.stiffness[i] * D);
+    energy += 0.5 * s.stiffness[i] * d.squaredNorm();
+    if (R) R->segment<3>(3 * n) += s.stiffness[i] * d;
+    if (K) K->add(n, n, s.stiffness[i] * Eigen::Matrix3d::Identity());
   }
   const auto& contact = constraints_.contact;
   for (std::size_t i = 0; i < contact.nodes.size(); ++i) {
@@ -664,8 +677,10 @@ NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max)
       }
     }
     // A conservative problem must also go down in energy (Armijo), which the secant search
-    // alone does not ensure far from equilibrium; halve until it does.
-    if (problem_.conservative() && s0 < 0) {
+    // alone does not ensure far from equilibrium; halve until it does. Not near the floor:
+    // there the decrease the step promises (dx . R, ~1e-18 J) is below what the energy, a sum
+    // over the cells, resolves, and a step refused for round-off stalls Newton.
+    if (problem_.conservative() && s0 < 0 && r > 100 * floor) {
       const double slack = 1e-13 * std::abs(energy);
       for (int k = 0; k < 20 && !(best_energy <= energy + 1e-4 * best_alpha * s0 + slack); ++k) {
         best_alpha *= 0.5;

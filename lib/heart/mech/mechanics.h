@@ -68,18 +68,12 @@ struct FaceLoad {
 };
 
 // Springs to the reference positions, and dashpots beside them (a Robin condition) that act
-// in dynamic steps: the force c (x - x_n) / dt, with potential c/(2 dt) |x - x_n|^2. With
-// directions, node i's spring and dashpot act through D_i (symmetric, positive semidefinite):
-// the force k D_i (x - X), as a spring normal to a surface does with D_i the area-weighted mean
-// of N N' over the node's triangles.
+// in dynamic steps: the force c (x - x_n) / dt, with potential c/(2 dt) |x - x_n|^2. In all
+// directions; a spring along a surface's normal is a NormalSprings below.
 struct NodeSprings {
   std::vector<int> nodes;
-  std::vector<double> stiffness;            // N/m per node
-  std::vector<double> damping;              // N s/m per node (empty: none)
-  std::vector<Eigen::Matrix3d> directions;  // per node (empty: all directions, D_i = I)
-  Eigen::Matrix3d direction(std::size_t i) const {
-    return directions.empty() ? Eigen::Matrix3d::Identity() : directions[i];
-  }
+  std::vector<double> stiffness;  // N/m per node
+  std::vector<double> damping;    // N s/m per node (empty: none)
 };
 
 // Backward Euler inertia for one time step: the incremental potential
@@ -109,6 +103,9 @@ struct NormalSprings {
   double stiffness = 0;                 // Pa/m
   double damping = 0;                   // Pa s/m
 };
+// The springs and dashpots on `triangles` (indices into the reference points `X`, m).
+NormalSprings normal_springs(const Points& X, std::vector<Triangle> triangles, double stiffness,
+                             double damping);
 
 struct Constraints {
   std::vector<char> fixed;  // per degree of freedom 3 n + i

@@ -404,17 +404,8 @@ ProblemSetup setup_problem(const StaticProblem& p, const TetMesh& mesh, const Su
         tagged_triangles(surfaces, sp.tag, mesh.points.cols(), source + " surfaces");
     if (sp.normal) {
       if (quadratic) fail_input("{}: normal springs take linear cells", source);
-      NormalSprings ns;
-      ns.stiffness = sp.stiffness;
-      ns.damping = sp.damping;
-      for (const auto& t : triangles) {
-        const Eigen::Vector3d a = 0.5 * (mesh.points.col(t[1]) - mesh.points.col(t[0]))
-                                            .cross(mesh.points.col(t[2]) - mesh.points.col(t[0]));
-        ns.triangles.push_back(t);
-        ns.area.push_back(a.norm());
-        ns.normal.push_back(a.normalized());  // the sign does not enter: (u.N)^2
-      }
-      cons.normal_springs.push_back(std::move(ns));
+      cons.normal_springs.push_back(
+          normal_springs(mesh.points, triangles, sp.stiffness, sp.damping));
       continue;
     }
     const NodeAreas a = node_areas(mesh, triangles);
