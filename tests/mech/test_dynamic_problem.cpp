@@ -166,11 +166,11 @@ TEST(DynamicProblem, NeedsTheSheetAndProbesInsideTheMesh) {
 }
 
 TEST(DynamicProblem, CoarseStep0AShortensTheVentricle) {
-  // Step 0A on the coarsest mesh (3,312 cells) to the plateau of contraction, at 2 ms: at rest
-  // until the active stress rises at t_sys = 0.16 s, then the base moves towards the apex (ux
-  // < 0 at p0) by about what the cohort's codes give (CardioMechanics, 89,679 dofs: -27.9 mm at
-  // 0.3 s; this mesh overshoots it by 30%, the finer ones less: docs/arostica.md), and the
-  // values stay those this code gave when it was verified.
+  // Step 0A on the coarsest mesh (3,312 cells, about the benchmark's own mesh size) to the
+  // plateau of contraction, at 2 ms: at rest until the active stress rises at t_sys = 0.16 s,
+  // then the base moves towards the apex (ux < 0 at p0) by about what the cohort's codes give
+  // (CardioMechanics, 89,679 dofs: -27.9 mm at 0.3 s; this mesh -26.04 mm, time-converged to
+  // 0.01% at 2, 1 and 0.5 ms: docs/arostica.md), and stays what it was when it was verified.
   const phantom::TaggedMesh& m = coarse_ventricle();
   const StaticProblem p =
       parse_static_problem(shortened(sample("arostica_step_0A.yaml"), "0.3 s", "2 ms"), "0A");
@@ -179,9 +179,8 @@ TEST(DynamicProblem, CoarseStep0AShortensTheVentricle) {
   for (std::size_t k = 0; k <= 15; ++k)
     EXPECT_LT(std::abs(column(r.series, "p0_ux", k)), 1e-9) << "row " << k;
   const double ux = column(r.series, "p0_ux", 30), uz = column(r.series, "p0_uz", 30);
-  EXPECT_LT(ux, -25);
-  EXPECT_GT(ux, -40);
-  EXPECT_GT(uz, 0);  // the twist, as every code of the cohort has it
+  EXPECT_NEAR(ux, -26.045, 0.03);
+  EXPECT_NEAR(uz, 2.650, 0.01);  // the twist, as every code of the cohort has it
   RecordProperty("p0_ux_mm", std::to_string(ux));
   std::printf("step 0A, coarse, t = 0.3 s: p0 = (%.6f, %.6f, %.6f) mm\n", ux,
               column(r.series, "p0_uy", 30), uz);
@@ -190,17 +189,36 @@ TEST(DynamicProblem, CoarseStep0AShortensTheVentricle) {
 TEST(DynamicProblem, CoarseStep1FillsThenContracts) {
   // The first 0.25 s of step 1 at the benchmark's 1 ms: the cavity pressure inflates the
   // ventricle (the base moves away from the apex, p0's ux > 0: CardioMechanics 0.81 mm at
-  // 0.15 s), then the contraction reverses it.
+  // 0.15 s, this mesh 0.797 mm; plain P1 on it 0.753 mm as FEniCS gives on the same mesh,
+  // docs/arostica.md), then the contraction reverses it.
   const phantom::TaggedMesh& m = coarse_ventricle();
   const StaticProblem p =
       parse_static_problem(shortened(sample("arostica_step_1.yaml"), "0.25 s", "1 ms"), "1");
   const DynamicResult r = run_dynamic_problem(p, m.mesh, m.surfaces, "lv.vtu");
   ASSERT_EQ(r.series.rows(), 26u);
   const double filled = column(r.series, "p0_ux", 15), contracted = column(r.series, "p0_ux", 25);
-  EXPECT_GT(filled, 0.6);
-  EXPECT_LT(filled, 1.2);
-  EXPECT_LT(contracted, -20);
+  EXPECT_NEAR(filled, 0.7969, 0.002);
+  EXPECT_NEAR(contracted, -24.243, 0.03);
   std::printf("step 1, coarse: p0_ux %.6f mm at 0.15 s, %.6f mm at 0.25 s\n", filled, contracted);
   // Newton converges in a few iterations per step despite the symmetrised face tangent.
   EXPECT_LT(r.solver.iterations, 6 * r.steps);
+}
+
+TEST(DynamicProblem, PlainP1MatchesAnIndependentCodeOnTheSameMesh) {
+  // The filling of step 1 to t = 0.16 s with plain P1 cells and backward Euler at 1 ms, which
+  // legacy FEniCS (its own assembly, consistent mass, the Robin terms as surface integrals)
+  // solves on the same 3,312-cell mesh and fibres to p0 = (0.7536, 0.0066, -0.0126) mm and
+  // p1_ux = 0.4478 mm (docs/arostica.md): the same discrete problem, so the same numbers
+  // but for the lumped mass.
+  const phantom::TaggedMesh& m = coarse_ventricle();
+  std::string y = shortened(sample("arostica_step_1.yaml"), "0.16 s", "1 ms");
+  y.replace(y.find("treatment: nodal"), 16, "treatment: element");
+  y.replace(y.find("scheme: bdf2"), 12, "scheme: backward_euler");
+  const DynamicResult r =
+      run_dynamic_problem(parse_static_problem(y, "1"), m.mesh, m.surfaces, "lv.vtu");
+  ASSERT_EQ(r.series.rows(), 17u);
+  EXPECT_NEAR(column(r.series, "p0_ux", 16), 0.7536, 0.0015);
+  EXPECT_NEAR(column(r.series, "p0_uy", 16), 0.0066, 0.001);
+  EXPECT_NEAR(column(r.series, "p0_uz", 16), -0.0126, 0.001);
+  EXPECT_NEAR(column(r.series, "p1_ux", 16), 0.4478, 0.001);
 }

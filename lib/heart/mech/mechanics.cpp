@@ -201,8 +201,7 @@ NormalSprings normal_springs(const Points& X, std::vector<Triangle> triangles, d
   ns.stiffness = stiffness;
   ns.damping = damping;
   for (const auto& t : triangles) {
-    const Eigen::Vector3d a =
-        0.5 * (X.col(t[1]) - X.col(t[0])).cross(X.col(t[2]) - X.col(t[0]));
+    const Eigen::Vector3d a = 0.5 * (X.col(t[1]) - X.col(t[0])).cross(X.col(t[2]) - X.col(t[0]));
     ns.area.push_back(a.norm());
     ns.normal.push_back(a.normalized());  // the sign does not enter: (u.N)^2
   }
