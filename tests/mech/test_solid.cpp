@@ -365,7 +365,7 @@ TEST(Solid, NormalSpringsAndDashpotsInADynamicStep) {
   const Eigen::Vector3d u(1e-4, -2e-4, 3e-4);
   double expected = 0;
   for (std::size_t t = 0; t < ns.triangles.size(); ++t)
-    expected += 0.5 * k * ns.area[t] * std::pow(u.dot(ns.normal[t]), 2);
+    expected += 0.5 * k * ns.area[t] * std::pow(u.dot(ns.normal[t][0]), 2);
   Points x = m.points;
   x.colwise() += u;
   EXPECT_NEAR(problem.boundary_energy(x), expected, 1e-12 * expected);
@@ -374,10 +374,44 @@ TEST(Solid, NormalSpringsAndDashpotsInADynamicStep) {
   one.normal_springs = {normal_springs(m.points, {ns.triangles[0]}, k, c)};
   const Mechanics single(solid, one, {}, {});
   x = m.points;
-  for (int a : ns.triangles[0]) x.col(a) += 1e-4 * ns.normal[0].unitOrthogonal();
+  for (int a : ns.triangles[0]) x.col(a) += 1e-4 * ns.normal[0][0].unitOrthogonal();
   EXPECT_NEAR(single.boundary_energy(x), 0, 1e-22);
-  x.col(ns.triangles[0][0]) += 1e-4 * ns.normal[0];
+  x.col(ns.triangles[0][0]) += 1e-4 * ns.normal[0][0];
   EXPECT_NEAR(single.boundary_energy(x), 0.5 * k * ns.area[0] / 12 * 2 * 1e-8, 1e-20);
+}
+
+TEST(Solid, NodalNormalSpringsLetASurfaceOfRevolutionTurn) {
+  // The benchmark ellipsoid's epicardium turned about its long axis (x): the flat facets'
+  // normals hold it (the faceted surface is not one of revolution), the vertices' mean
+  // normals much less (docs/arostica.md: 12 against 0.29 N m/rad); and the nodal variant's
+  // forces and tangent are exact derivatives too.
+  const phantom::TaggedMesh lv = phantom::arostica_ellipsoid(1);
+  const auto& m = lv.mesh;
+  const Solid solid(m, std::make_shared<MooneyRivlin>(3e3, 1e3), frames(m),
+                    {VolumeTreatment::nodal, 1e6});
+  const auto epi = outward(m, tagged(lv, 3));
+  Constraints facet, nodal;
+  facet.fixed.assign(3 * m.points.cols(), 0);
+  for (int d = 0; d < 9; ++d) facet.fixed[d] = 1;
+  nodal = facet;
+  facet.normal_springs = {normal_springs(m.points, epi, 1e8, 0)};
+  nodal.normal_springs = {normal_springs(m.points, epi, 1e8, 5e3, SpringNormal::nodal)};
+  const Mechanics a(solid, facet, {}, {}), b(solid, nodal, {}, {});
+  Points x = m.points;
+  const double phi = 1e-3;
+  for (int n = 0; n < x.cols(); ++n)
+    x.col(n) += phi * Eigen::Vector3d::UnitX().cross(m.points.col(n));
+  const double held = a.boundary_energy(x), free = b.boundary_energy(x);
+  EXPECT_NEAR(2 * held / (phi * phi), 12.0, 0.1);
+  EXPECT_LT(free, 0.03 * held);
+  Mechanics c(solid, nodal, {}, {});
+  Inertia in;
+  in.mass = lumped_mass(m, 1000);
+  in.x_n = perturbed(m.points, 1e-4, 5);
+  in.v_n = Points::Constant(3, m.points.cols(), 1e-3);
+  in.dt = 2e-3;
+  c.set_inertia(&in);
+  check(c, perturbed(m.points, 2e-4, 13), 1.0);
 }
 
 TEST(Solid, SymmetricFaceTangentIsTheFullOnesSymmetricPart) {

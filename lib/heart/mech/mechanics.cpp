@@ -1,5 +1,7 @@
 #include "heart/mech/mechanics.h"
 
+#include <map>
+
 #include <spdlog/spdlog.h>
 
 #include <Eigen/Dense>
@@ -196,14 +198,25 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
 }
 
 NormalSprings normal_springs(const Points& X, std::vector<Triangle> triangles, double stiffness,
-                             double damping) {
+                             double damping, SpringNormal normal) {
   NormalSprings ns;
   ns.stiffness = stiffness;
   ns.damping = damping;
+  std::vector<Eigen::Vector3d> facet;
+  std::map<int, Eigen::Vector3d> vertex;  // sum of A N over the vertex's triangles
   for (const auto& t : triangles) {
     const Eigen::Vector3d a = 0.5 * (X.col(t[1]) - X.col(t[0])).cross(X.col(t[2]) - X.col(t[0]));
     ns.area.push_back(a.norm());
-    ns.normal.push_back(a.normalized());  // the sign does not enter: (u.N)^2
+    facet.push_back(a.normalized());
+    // The sign of a triangle's normal does not enter a facet's (u.N)^2, but it does a vertex's
+    // sum: the triangles must be wound alike (heart::outward).
+    for (int v : t) vertex.try_emplace(v, Eigen::Vector3d::Zero()).first->second += a;
+  }
+  for (std::size_t k = 0; k < triangles.size(); ++k) {
+    std::array<Eigen::Vector3d, 3> n;
+    for (int a = 0; a < 3; ++a)
+      n[a] = normal == SpringNormal::facet ? facet[k] : vertex.at(triangles[k][a]).normalized();
+    ns.normal.push_back(n);
   }
   ns.triangles = std::move(triangles);
   return ns;
@@ -214,18 +227,19 @@ double Mechanics::normal_spring_terms(const NormalSprings& ns, double k, const P
   double energy = 0;
   for (std::size_t t = 0; t < ns.triangles.size(); ++t) {
     const Triangle& tri = ns.triangles[t];
-    const Eigen::Vector3d& N = ns.normal[t];
+    const auto& N = ns.normal[t];
     const double w = k * ns.area[t] / 12;
     double d[3];
-    for (int a = 0; a < 3; ++a) d[a] = (x.col(tri[a]) - rest.col(tri[a])).dot(N);
+    for (int a = 0; a < 3; ++a) d[a] = (x.col(tri[a]) - rest.col(tri[a])).dot(N[a]);
     for (int a = 0; a < 3; ++a) {
       // sum_b (1 + [a = b]) d_b = d_0 + d_1 + d_2 + d_a
       const double f = w * (d[0] + d[1] + d[2] + d[a]);
       energy += 0.5 * f * d[a];
-      if (R) R->segment<3>(3 * tri[a]) += f * N;
+      if (R) R->segment<3>(3 * tri[a]) += f * N[a];
       if (K)
         for (int b = 0; b < 3; ++b)
-          K->add(tri[a], tri[b], Eigen::Matrix3d(w * (a == b ? 2.0 : 1.0) * N * N.transpose()));
+          K->add(tri[a], tri[b],
+                 Eigen::Matrix3d(w * (a == b ? 2.0 : 1.0) * N[a] * N[b].transpose()));
     }
   }
   return energy;

@@ -11,6 +11,7 @@
 //    system is solved by LU (UMFPACK) rather than Cholesky (CHOLMOD).
 // Constraints: fixed degrees of freedom (held at their reference positions), and springs that
 // pull nodes to their reference positions (k per node, N/m).
+#include <array>
 #include <functional>
 #include <string>
 #include <vector>
@@ -91,21 +92,26 @@ struct Inertia {
 // Lumped mass: density times a quarter of each cell's volume on its nodes.
 std::vector<double> lumped_mass(const TetMesh& mesh, double density);
 
-// Springs and dashpots along a surface's normal, integrated consistently over its triangles
-// (a Robin condition k (u.N)(w.N) dA with each triangle's reference normal N): the energy
-// k/2 sum_t A_t/12 sum_ab (1 + [a = b]) (u_a.N_t)(u_b.N_t), u = x - X, and the dashpots' c/dt
-// the same in x - x_n. Lumping it would either free the nodes to slide across the facets' kinks
-// (the mean normal) or hold them harder than the integral does (each facet's normal).
+// Springs and dashpots along a surface's normal (a Robin condition k (u.n)(w.n) dA),
+// integrated consistently over its triangles: with g = u.n interpolated linearly from the
+// vertices, the energy k/2 sum_t A_t/12 sum_ab (1 + [a = b]) g_a g_b, u = x - X, and the
+// dashpots' c/dt the same in x - x_n. n at a triangle's vertex is either the triangle's own
+// normal (facet: the same discrete problem as FEniCS' FacetNormal; on flat facets it resists
+// a rotation of a surface of revolution, h^2-small) or the vertex's area-weighted mean normal
+// over the surface (nodal: rotation-free, the usual cure of slip-condition locking on
+// polygonal boundaries). Lumping it on the nodes' mean normals instead let the nodes slide
+// across the facets' kinks.
+enum class SpringNormal { facet, nodal };
 struct NormalSprings {
   std::vector<Triangle> triangles;
-  std::vector<Eigen::Vector3d> normal;  // unit, per triangle (reference)
-  std::vector<double> area;             // m^2, per triangle (reference)
-  double stiffness = 0;                 // Pa/m
-  double damping = 0;                   // Pa s/m
+  std::vector<std::array<Eigen::Vector3d, 3>> normal;  // unit, per triangle vertex (reference)
+  std::vector<double> area;                            // m^2, per triangle (reference)
+  double stiffness = 0;                                // Pa/m
+  double damping = 0;                                  // Pa s/m
 };
 // The springs and dashpots on `triangles` (indices into the reference points `X`, m).
 NormalSprings normal_springs(const Points& X, std::vector<Triangle> triangles, double stiffness,
-                             double damping);
+                             double damping, SpringNormal normal = SpringNormal::facet);
 
 struct Constraints {
   std::vector<char> fixed;  // per degree of freedom 3 n + i

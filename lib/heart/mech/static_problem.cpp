@@ -247,7 +247,11 @@ StaticProblem problem_from(const YAML::Node& root, const std::string& source) {
       sp.tag = f.integer("tag", 1, 1000);
       sp.stiffness = f.quantity("stiffness", "kPa/mm", 0, 1e9);
       sp.damping = f.quantity("damping", "Pa*s/m", 0, 1e12, 0.0);
-      if (f.has("direction")) sp.normal = f.text("direction", {"all", "normal"}) == "normal";
+      if (f.has("direction")) {
+        const std::string d = f.text("direction", {"all", "normal", "nodal_normal"});
+        sp.normal = d != "all";
+        if (d == "nodal_normal") sp.normal_kind = SpringNormal::nodal;
+      }
       p.springs.push_back(sp);
     }
   }
@@ -404,8 +408,8 @@ ProblemSetup setup_problem(const StaticProblem& p, const TetMesh& mesh, const Su
         tagged_triangles(surfaces, sp.tag, mesh.points.cols(), source + " surfaces");
     if (sp.normal) {
       if (quadratic) fail_input("{}: normal springs take linear cells", source);
-      cons.normal_springs.push_back(
-          normal_springs(mesh.points, triangles, sp.stiffness, sp.damping));
+      cons.normal_springs.push_back(normal_springs(mesh.points, outward(mesh, triangles),
+                                                   sp.stiffness, sp.damping, sp.normal_kind));
       continue;
     }
     const NodeAreas a = node_areas(mesh, triangles);

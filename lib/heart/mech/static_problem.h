@@ -75,9 +75,10 @@ struct StaticStage {
 
 struct SurfaceSprings {
   int tag = 0;
-  double stiffness = 0;  // Pa/m (per unit area)
-  double damping = 0;    // Pa s/m
-  bool normal = false;   // along the surface normal only
+  double stiffness = 0;                            // Pa/m (per unit area)
+  double damping = 0;                              // Pa s/m
+  bool normal = false;                             // along the surface normal only
+  SpringNormal normal_kind = SpringNormal::facet;  // which normal (mechanics.h)
 };
 
 struct DynamicSettings {

@@ -254,17 +254,23 @@ SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangl
   return s;
 }
 
-NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles) {
+std::vector<Triangle> outward(const TetMesh& mesh, std::vector<Triangle> triangles) {
   auto sorted = [](Triangle t) {
     std::sort(t.begin(), t.end());
     return t;
   };
-  std::map<Triangle, Triangle> outward;
-  for (const auto& f : boundary_faces(mesh)) outward[sorted(f.tri)] = f.tri;
+  std::map<Triangle, Triangle> boundary;
+  for (const auto& f : boundary_faces(mesh)) boundary[sorted(f.tri)] = f.tri;
+  for (auto& t : triangles) {
+    auto it = boundary.find(sorted(t));
+    if (it != boundary.end()) t = it->second;
+  }
+  return triangles;
+}
+
+NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles) {
   std::map<int, std::pair<double, Eigen::Vector3d>> acc;
-  for (const auto& t : triangles) {
-    auto it = outward.find(sorted(t));
-    const Triangle& o = it == outward.end() ? t : it->second;
+  for (const auto& o : outward(mesh, triangles)) {
     const Eigen::Vector3d a = 0.5 * (mesh.points.col(o[1]) - mesh.points.col(o[0]))
                                         .cross(mesh.points.col(o[2]) - mesh.points.col(o[0]));
     for (int v : o) {

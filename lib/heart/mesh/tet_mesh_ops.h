@@ -51,6 +51,9 @@ struct NodeAreas {
   std::vector<Eigen::Vector3d> normal;  // unit
 };
 NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles);
+// The triangles wound with their normal out of the mesh, those on its boundary; the rest as
+// they are.
+std::vector<Triangle> outward(const TetMesh& mesh, std::vector<Triangle> triangles);
 
 // Where two parts of a mesh touch only along an edge (the edge is on four or more boundary
 // faces), removes the tetrahedra of all but the largest face-connected fan around that edge,
