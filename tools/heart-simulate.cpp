@@ -131,6 +131,17 @@ void run_beat(const BeatArguments& a, const std::string& mesh_path,
   out.commit();
 }
 
+// A static or dynamic problem's solver figures: the problem's own rows, the solver's totals,
+// the wall time.
+void write_summary(const std::filesystem::path& path,
+                   std::vector<std::pair<std::string, double>> rows,
+                   const mech::SolverTotals& solver, double seconds) {
+  const auto solver_rows = solver.rows();
+  rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
+  rows.push_back({"total_s", seconds});
+  io::write_csv(path, io::quantity_table(rows));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -256,17 +267,13 @@ int main(int argc, char** argv) {
       cli::OutputFiles out;
       io::write_csv(out.add(output), r.series);
       if (!loads_path.empty()) io::write_csv(out.add(loads_path), r.loads);
-      if (!summary.empty()) {
-        std::vector<std::pair<std::string, double>> rows = {
-            {"tetrahedra", double(mesh.tets.size())},
-            {"free_dofs", double(r.free_dofs)},
-            {"steps", double(r.steps)},
-            {"factor_nonzeros", r.factor_nonzeros}};
-        const auto solver_rows = r.solver.rows();
-        rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
-        rows.push_back({"total_s", seconds});
-        io::write_csv(out.add(summary), io::quantity_table(rows));
-      }
+      if (!summary.empty())
+        write_summary(out.add(summary),
+                      {{"tetrahedra", double(mesh.tets.size())},
+                       {"free_dofs", double(r.free_dofs)},
+                       {"steps", double(r.steps)},
+                       {"factor_nonzeros", r.factor_nonzeros}},
+                      r.solver, seconds);
       out.commit();
       return;
     }
@@ -303,16 +310,13 @@ int main(int argc, char** argv) {
       mesh.point_data["displacement_mm"] = displacement_mm(mesh.points, r.x);
       io::write_tet_mesh(out.add(deformed), mesh);
     }
-    if (!summary.empty()) {
-      std::vector<std::pair<std::string, double>> rows = {{"tetrahedra", double(mesh.tets.size())},
-                                                          {"free_dofs", double(r.free_dofs)},
-                                                          {"matrix_blocks", double(r.blocks)},
-                                                          {"factor_nonzeros", r.factor_nonzeros}};
-      const auto solver_rows = r.solver.rows();
-      rows.insert(rows.end(), solver_rows.begin(), solver_rows.end());
-      rows.push_back({"total_s", seconds});
-      io::write_csv(out.add(summary), io::quantity_table(rows));
-    }
+    if (!summary.empty())
+      write_summary(out.add(summary),
+                    {{"tetrahedra", double(mesh.tets.size())},
+                     {"free_dofs", double(r.free_dofs)},
+                     {"matrix_blocks", double(r.blocks)},
+                     {"factor_nonzeros", r.factor_nonzeros}},
+                    r.solver, seconds);
     out.commit();
   });
 }

@@ -115,6 +115,17 @@ struct Fixture {
   }
 };
 
+// A dynamic step to test forces and tangents in: lumped mass, a perturbed start and velocity,
+// dt 2 ms.
+Inertia test_step(const TetMesh& m) {
+  Inertia in;
+  in.mass = lumped_mass(m, 1000);
+  in.x_n = perturbed(m.points, 1e-4, 5);
+  in.v_n = Points::Constant(3, m.points.cols(), 1e-3);
+  in.dt = 2e-3;
+  return in;
+}
+
 }  // namespace
 
 TEST(Solid, ForcesAndTangentMatchFiniteDifferences) {
@@ -304,11 +315,7 @@ TEST(Solid, SpringAndDashpotTangentsInADynamicStep) {
     fx.constraints.springs.damping.push_back(0.5 + 0.01 * n);
   }
   Mechanics problem(solid, fx.constraints, {}, {});
-  Inertia in;
-  in.mass = lumped_mass(m, 1000);
-  in.x_n = perturbed(m.points, 1e-4, 5);
-  in.v_n = Points::Constant(3, m.points.cols(), 1e-3);
-  in.dt = 2e-3;
+  const Inertia in = test_step(m);
   problem.set_inertia(&in);
   check(problem, perturbed(m.points, 2e-4, 13), 1.0);
   // The dashpots' share of the residual: c/dt (x - x_n) on their nodes.
@@ -353,14 +360,9 @@ TEST(Solid, NormalSpringsAndDashpotsInADynamicStep) {
   const double k = 1e8, c = 5e3;
   fx.constraints.normal_springs.push_back(normal_springs(m.points, tagged(fx.land, 3), k, c));
   Mechanics problem(solid, fx.constraints, {}, {});
-  Inertia in;
-  in.mass = lumped_mass(m, 1000);
-  in.x_n = perturbed(m.points, 1e-4, 5);
-  in.v_n = Points::Constant(3, m.points.cols(), 1e-3);
-  in.dt = 2e-3;
+  const Inertia in = test_step(m);
   problem.set_inertia(&in);
   check(problem, perturbed(m.points, 2e-4, 13), 1.0);
-  problem.set_inertia(nullptr);
   const NormalSprings& ns = fx.constraints.normal_springs[0];
   const Eigen::Vector3d u(1e-4, -2e-4, 3e-4);
   double expected = 0;
@@ -405,11 +407,7 @@ TEST(Solid, NodalNormalSpringsLetASurfaceOfRevolutionTurn) {
   EXPECT_NEAR(2 * held / (phi * phi), 12.0, 0.1);
   EXPECT_LT(free, 0.03 * held);
   Mechanics c(solid, nodal, {}, {});
-  Inertia in;
-  in.mass = lumped_mass(m, 1000);
-  in.x_n = perturbed(m.points, 1e-4, 5);
-  in.v_n = Points::Constant(3, m.points.cols(), 1e-3);
-  in.dt = 2e-3;
+  const Inertia in = test_step(m);
   c.set_inertia(&in);
   check(c, perturbed(m.points, 2e-4, 13), 1.0);
 }
