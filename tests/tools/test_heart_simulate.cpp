@@ -6,6 +6,7 @@
 
 #include <fstream>
 #include <map>
+#include <regex>
 #include <vector>
 
 #include "heart/io/csv.h"
@@ -213,8 +214,9 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
 
 TEST(HeartSimulate, AnElementInvertedDuringTheBeatStopsItWithTheTimeAndTheCell) {
   // A brutal contraction (the paper's stress scale, sigma0 = 100 MPa reached in a
-  // millisecond, no viscosity) turns elements inside out in the first step: exit 1, a
-  // message with the time, the step, the inverted cell and the residual history, no output.
+  // millisecond, no viscosity) turns elements inside out within the beat (at the first step,
+  // or later where Newton's path gets further): exit 1, a message with the time, the step,
+  // the inverted cell and the residual history, no output.
   const fs::path d = test::temp_dir();
   const std::string ds = d.string();
   ASSERT_NO_FATAL_FAILURE(activated_ellipsoid(d));
@@ -232,9 +234,11 @@ valves: {K_iso_C: 0.001 mL/s/kPa, K_iso_R: 0.001 mL/s/kPa, K_at: 20 mL/s/kPa, K_
   EXPECT_EQ(r.exit_code, 1) << r.err;
   // The full step's failure first (a step that fails is halved three times before the beat
   // stops), then the last halving's.
-  for (const char* part :
-       {"the beat stopped at t = 0.0232 s (step 1, 23.250 ms)", "inverted an element (first cell",
-        "residual (mL) per iteration:", "halved to 2.906 ms, from t = 0.0000 s"})
+  EXPECT_TRUE(std::regex_search(
+      r.err, std::regex(R"(the beat stopped at t = \d\.\d{4} s \(step \d+, 23\.250 ms\): .*)"
+                        R"(; halved to 2\.906 ms, from t = \d\.\d{4} s: )")))
+      << r.err;
+  for (const char* part : {"inverted an element (first cell", "residual (mL) per iteration:"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << "\n" << r.err;
   EXPECT_FALSE(fs::exists(d / "curves.csv"));
   EXPECT_FALSE(fs::exists(d / "sum.csv"));

@@ -33,9 +33,12 @@ constexpr double kStallFactor = 10;
 class BcsField final : public mech::FibreStress {
  public:
   BcsField(const mech::BcsParameters& p, std::size_t cells)
-      : p_(p), state_(cells), prev_(cells), start_(cells), u_(cells) {}
+      : p_(p), state_(cells), prev_(cells), start_(cells), u_(cells), rate_(cells, 0.0) {}
+  // Called for each cell once per evaluation of the solid, by one thread: the cell's rate_ is
+  // its own.
   void stress(int cell, double e1d, double& sigma, double& dsigma) const override {
-    const mech::BcsResult r = mech::bcs_step(p_, start_[cell], u_[cell], dt_, e1d);
+    const mech::BcsResult r = mech::bcs_step(p_, start_[cell], u_[cell], dt_, e1d, rate_[cell]);
+    rate_[cell] = r.rate;
     sigma = r.sigma;
     dsigma = r.dsigma;
   }
@@ -56,7 +59,8 @@ class BcsField final : public mech::FibreStress {
   std::vector<double> end_step(const std::vector<double>& e1d) {
     std::vector<double> sigma(state_.size());
     for (std::size_t c = 0; c < state_.size(); ++c) {
-      const mech::BcsResult r = mech::bcs_step(p_, start_[c], u_[c], dt_, e1d[c]);
+      const mech::BcsResult r = mech::bcs_step(p_, start_[c], u_[c], dt_, e1d[c], rate_[c]);
+      rate_[c] = r.rate;
       prev_[c] = state_[c];
       state_[c] = r.state;
       sigma[c] = r.sigma;
@@ -76,6 +80,8 @@ class BcsField final : public mech::FibreStress {
   mech::BcsParameters p_;
   std::vector<mech::BcsState> state_, prev_, start_;
   std::vector<mech::BcsControl> u_;
+  // Per cell, the rate de_c/dt its last local solve found: where the next one starts.
+  mutable std::vector<double> rate_;
   double dt_ = 1;
 };
 
@@ -115,6 +121,7 @@ struct Coupled {
     double r[2] = {0, 0}, dq[2] = {0, 0};
     std::vector<Eigen::VectorXd> G;
     double merit = 0;
+    bool tangent = false;  // the tangent and G assembled at this state
   };
 
   bool evaluate(const Points& x, const double* P, bool tangent, Residual& out) const {
@@ -125,6 +132,7 @@ struct Coupled {
     out.R = mech.matrix().restrict(full);
     out.merit = out.R.squaredNorm() / (force_tolerance * force_tolerance);
     out.G.resize(nv);
+    out.tangent = tangent;
     for (int c = 0; c < nv; ++c) {
       const auto o = circulation::ventricle_outflow(*circ[c], state[c], P[c], t_in_beat, dt);
       out.r[c] = cavity_volume(cavities[c], x) - Vn[c] + dt * o.q;
@@ -172,6 +180,13 @@ struct Coupled {
             "Newton did not converge in {} iterations{}; |R| (N) / largest volume "
             "residual (mL) per iteration:{}",
             it, inverted_note(), history);
+      if (!res.tangent) {
+        // The tangent at the accepted state, assembled only now that another iteration is
+        // due: most steps converge in one, and their last state's tangent would go unused.
+        const Stopwatch ta;
+        evaluate(x, P, true, res);
+        rep.assembly_seconds += ta.seconds();
+      }
       Points y = x;
       double Q[2] = {0, 0};
       bool inverted = true;
@@ -201,8 +216,7 @@ struct Coupled {
             y.col(n) = x.col(n) + alpha * dx.segment<3>(3 * n);
           for (int c = 0; c < nv; ++c) Q[c] = P[c] + alpha * dP[c];
           const Stopwatch ta;
-          // The full step usually succeeds: assemble its tangent right away.
-          const bool ok = evaluate(y, Q, alpha == 1, trial);
+          const bool ok = evaluate(y, Q, false, trial);
           rep.assembly_seconds += ta.seconds();
           inverted = inverted && !ok;
           if (!ok && mech.solid().inverted_cell() >= 0 && inversions++ == 0)
@@ -239,13 +253,7 @@ struct Coupled {
                      inverted_note(), history);
       x = y;
       for (int c = 0; c < nv; ++c) P[c] = Q[c];
-      if (alpha == 1) {
-        std::swap(res, trial);
-      } else {
-        const Stopwatch tb;
-        evaluate(x, P, true, res);
-        rep.assembly_seconds += tb.seconds();
-      }
+      std::swap(res, trial);
     }
     solver.count(rep);
     return rep;

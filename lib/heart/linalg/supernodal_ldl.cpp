@@ -52,21 +52,46 @@ void trsm_right_lower_transposed(int m, int n, const float* L, int ldl, float* B
   strsm_("R", "L", "T", "N", &m, &n, &one, L, &ldl, B, &ldb);
 }
 
-// The BLAS 2 kernels of the solves, by precision.
-void trsv(const char* trans, int n, const double* L, int ld, double* x) {
-  dtrsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
+// The kernels of the solves, by precision. In single precision (the factors that precondition
+// CG, the beat's) Eigen's, not the BLAS's: a solve makes two small calls per supernode, and
+// OpenBLAS's level-2 routines take a buffer from its allocator under one global mutex on every
+// call, on which the two threads of a solve queued (futex waits, 15% of the 20k beat's CPU
+// time in them and their system calls; the solve reads each entry of the factor once, so it
+// runs at the memory's speed either way). In double precision (precise directions at the
+// round-off floor, few solves) the BLAS's: the cantilever test's 10 nm vibration, whose
+// Newton iterations end within a few ulps of that floor, stalls with Eigen's kernels.
+void trsv(bool transposed, int n, const double* L, int ld, double* x) {
+  dtrsv_("L", transposed ? "T" : "N", "N", &n, L, &ld, x, &kIncrement);
 }
-void trsv(const char* trans, int n, const float* L, int ld, float* x) {
-  strsv_("L", trans, "N", &n, L, &ld, x, &kIncrement);
+void gemv(int m, int n, const double* A, int ld, const double* x, double* y) {
+  const double one = 1, zero = 0;
+  dgemv_("N", &m, &n, &one, A, &ld, x, &kIncrement, &zero, y, &kIncrement);
 }
-// y = alpha op(A) x + beta y
-void gemv(const char* trans, int m, int n, double alpha, const double* A, int ld, const double* x,
-          double beta, double* y) {
-  dgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
+void gemv_transposed(int m, int n, double alpha, const double* A, int ld, const double* x,
+                     double* y) {
+  const double one = 1;
+  dgemv_("T", &m, &n, &alpha, A, &ld, x, &kIncrement, &one, y, &kIncrement);
 }
-void gemv(const char* trans, int m, int n, float alpha, const float* A, int ld, const float* x,
-          float beta, float* y) {
-  sgemv_(trans, &m, &n, &alpha, A, &ld, x, &kIncrement, &beta, y, &kIncrement);
+using FloatMatrixMap = Eigen::Map<const Eigen::MatrixXf, 0, Eigen::OuterStride<>>;
+using FloatVectorMap = Eigen::Map<Eigen::VectorXf>;
+// x = L^-1 x or L^-T x, L lower triangular n x n.
+void trsv(bool transposed, int n, const float* L, int ld, float* x) {
+  const FloatMatrixMap A(L, n, n, Eigen::OuterStride<>(ld));
+  FloatVectorMap v(x, n);
+  if (transposed)
+    A.transpose().triangularView<Eigen::Upper>().solveInPlace(v);
+  else
+    A.triangularView<Eigen::Lower>().solveInPlace(v);
+}
+// y = A x (A m x n); y += alpha A' x.
+void gemv(int m, int n, const float* A, int ld, const float* x, float* y) {
+  FloatVectorMap(y, m).noalias() =
+      FloatMatrixMap(A, m, n, Eigen::OuterStride<>(ld)) * FloatVectorMap(const_cast<float*>(x), n);
+}
+void gemv_transposed(int m, int n, float alpha, const float* A, int ld, const float* x, float* y) {
+  FloatVectorMap(y, n).noalias() += alpha *
+                                    FloatMatrixMap(A, m, n, Eigen::OuterStride<>(ld)).transpose() *
+                                    FloatVectorMap(const_cast<float*>(x), m);
 }
 
 }  // namespace
@@ -491,10 +516,10 @@ Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
     const int ld = row_ptr_[s + 1] - row_ptr_[s], below = ld - nscol;
     const T* L = values.data() + value_ptr_[s];
-    trsv("N", nscol, L, ld, y.data() + k1);
+    trsv(false, nscol, L, ld, y.data() + k1);
     if (below == 0) return;
-    t.assign(below, T(0));
-    gemv("N", below, nscol, T(1), L + nscol, ld, y.data() + k1, T(0), t.data());
+    t.assign(below, T(0));  // (OpenBLAS's beta = 0 scales y, and 0 NaN is NaN)
+    gemv(below, nscol, L + nscol, ld, y.data() + k1, t.data());
     const int* r = rows_.data() + row_ptr_[s] + nscol;
     for (int i = 0; i < below; ++i) {
       if (elsewhere && in_subtree_[supernode_of_[r[i]]] != group)
@@ -511,9 +536,9 @@ Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
       const int* r = rows_.data() + row_ptr_[s] + nscol;
       t.resize(below);
       for (int i = 0; i < below; ++i) t[i] = y[r[i]];
-      gemv("T", below, nscol, T(-1), L + nscol, ld, t.data(), T(1), y.data() + k1);
+      gemv_transposed(below, nscol, T(-1), L + nscol, ld, t.data(), y.data() + k1);
     }
-    trsv("T", nscol, L, ld, y.data() + k1);
+    trsv(true, nscol, L, ld, y.data() + k1);
   };
   // L y = P b.
   parallel_for(

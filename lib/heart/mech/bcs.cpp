@@ -80,20 +80,26 @@ struct Balance {
 }  // namespace
 
 BcsResult bcs_step(const BcsParameters& p, const BcsState& start, const BcsControl& u, double dt,
-                   double e1d) {
+                   double e1d, double guess) {
   const Balance balance{p, start, u, dt, e1d};
-  // Bracket the root: g decreases from +inf to -inf.
-  auto v = balance(0.0);
-  double lo = 0, hi = 0;
+  // Bracket the root, from the guess: g decreases from +inf to -inf. The first trial is 1.5
+  // Newton steps away, so that a guess near the root (the cell's last rate) brackets it in one
+  // evaluation.
+  auto v = balance(guess);
+  double lo = guess, hi = guess;
   const double scale = p.E_s * dt + p.mu;
-  double step = std::max(std::abs(v.g) / scale, 1e-12);
+  double step = std::max(1.5 * std::abs(v.g) / std::max(-v.dg, scale), 1e-12);
   if (v.g > 0) {
     while (balance(hi = lo + step).g > 0) lo = hi, step *= 2;
   } else if (v.g < 0) {
     while (balance(lo = hi - step).g < 0) hi = lo, step *= 2;
   }
-  // Safeguarded Newton.
-  double w = v.g == 0 ? 0.0 : 0.5 * (lo + hi);
+  // Safeguarded Newton, from the guess's Newton step.
+  double w = guess;
+  if (v.g != 0) {
+    const double next = v.dg < 0 ? guess - v.g / v.dg : 0.5 * (lo + hi);
+    w = (next > lo && next < hi) ? next : 0.5 * (lo + hi);
+  }
   const double tol = 1e-15 * (p.E_s * (std::abs(e1d) + std::abs(start.e_c)) + p.sigma0 +
                               std::abs(start.tau_c) + 1);
   for (int it = 0; it < 200; ++it) {
@@ -106,6 +112,7 @@ BcsResult bcs_step(const BcsParameters& p, const BcsState& start, const BcsContr
   }
   BcsResult r;
   r.state = v.state;
+  r.rate = w;
   r.sigma = p.E_s * (e1d - v.state.e_c);
   r.dsigma = v.dg < 0 ? p.E_s * (1 + dt * p.E_s / v.dg) : p.E_s;
   return r;

@@ -64,12 +64,15 @@ struct BcsResult {
   double sigma = 0;   // Pa
   double dsigma = 0;  // dsigma/de_1D, Pa
   BcsState state;     // at the end of the step
+  double rate = 0;    // de_c/dt over the step (1/s)
 };
 
 // One backward Euler step of length dt from `start` at the end-of-step fibre strain e1d.
 // Throws RuntimeError if the local balance has no root (it always has one for valid
-// parameters: the balance is continuous and decreasing in w at large |w|).
+// parameters: the balance is continuous and decreasing in w at large |w|). guess: where the
+// local Newton iteration on the rate starts (the rate this cell's last solve found, in the
+// global Newton iterations of a step: a few local iterations instead of a dozen from 0).
 BcsResult bcs_step(const BcsParameters& p, const BcsState& start, const BcsControl& u, double dt,
-                   double e1d);
+                   double e1d, double guess = 0);
 
 }  // namespace heart::mech

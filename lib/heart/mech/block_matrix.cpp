@@ -7,6 +7,7 @@
 #include <iterator>
 
 #include "heart/core/error.h"
+#include "heart/core/parallel.h"
 
 namespace heart::mech {
 
@@ -266,22 +267,46 @@ Eigen::VectorXd BlockMatrix::diagonal() const {
 }
 
 Eigen::VectorXd BlockMatrix::multiply(const Eigen::VectorXd& x) const {
-  Eigen::VectorXd y = A_ * x;
-  for (const PatchTerms& terms : patches_)
-    for (int t = 0; t < terms.count; ++t) {
-      double gx = 0;
+  // Column j of the symmetric A_ is its row j: each entry of y is one column's dot product,
+  // so that threads own their entries (Eigen's column-major product scatters into all of y).
+  Eigen::VectorXd y(A_.rows());
+  const int* outer = A_.outerIndexPtr();
+  const int* inner = A_.innerIndexPtr();
+  const double* value = A_.valuePtr();
+  parallel_for(
+      static_cast<std::size_t>(A_.cols()),
+      [&](std::size_t lo, std::size_t hi) {
+        for (std::size_t j = lo; j < hi; ++j) {
+          double s = 0;
+          for (int k = outer[j]; k < outer[j + 1]; ++k) s += value[k] * x[inner[k]];
+          y[static_cast<Eigen::Index>(j)] = s;
+        }
+      },
+      4096);
+  for (const PatchTerms& terms : patches_) {
+    // g_t . x per term in parallel, then the scatter of s_t (g_t . x) g_t in term order.
+    std::vector<double> gx(terms.count);
+    parallel_for(
+        static_cast<std::size_t>(terms.count),
+        [&](std::size_t lo, std::size_t hi) {
+          for (std::size_t t = lo; t < hi; ++t) {
+            double d = 0;
+            for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
+              for (int i = 0; i < 3; ++i) {
+                const int f = free_[3 * terms.node[e] + i];
+                if (f >= 0) d += terms.g[e][i] * x[f];
+              }
+            gx[t] = d * terms.s[t];
+          }
+        },
+        1024);
+    for (int t = 0; t < terms.count; ++t)
       for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
         for (int i = 0; i < 3; ++i) {
           const int f = free_[3 * terms.node[e] + i];
-          if (f >= 0) gx += terms.g[e][i] * x[f];
+          if (f >= 0) y[f] += gx[t] * terms.g[e][i];
         }
-      gx *= terms.s[t];
-      for (int e = terms.ptr[t]; e < terms.ptr[t + 1]; ++e)
-        for (int i = 0; i < 3; ++i) {
-          const int f = free_[3 * terms.node[e] + i];
-          if (f >= 0) y[f] += gx * terms.g[e][i];
-        }
-    }
+  }
   return y;
 }
 

@@ -85,7 +85,8 @@ class BlockMatrix {
   // condensed matrix is positive definite has exactly this many negative pivots.
   int saddle_point_negative_terms() const;
   Eigen::VectorXd diagonal() const;  // of matrix(), without forming it
-  // The matrix times x (free dofs), without adding the patch terms to the blocks.
+  // The matrix times x (free dofs), without adding the patch terms to the blocks. For
+  // symmetric matrices only (CG's): the assembled blocks are read by columns as rows.
   Eigen::VectorXd multiply(const Eigen::VectorXd& x) const;
   Eigen::VectorXd restrict(const Eigen::VectorXd& full) const;  // free entries of a 3N vector
   Eigen::VectorXd extend(const Eigen::VectorXd& free) const;    // zeros on the fixed ones

@@ -133,14 +133,8 @@ double Mechanics::evaluate(const Points& x, double lambda, Eigen::VectorXd* R, b
     energy -= p * cavity_volume(c.cavity, x);
     if (R) *R -= p * cavity_volume_gradient(c.cavity, x);
     if (tangent) {
-      const Eigen::SparseMatrix<double> H = cavity_volume_hessian(c.cavity, x);
-      for (int k = 0; k < H.outerSize(); ++k)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
-          const int row = static_cast<int>(it.row()), col = static_cast<int>(it.col());
-          Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
-          B(row % 3, col % 3) = -p * it.value();
-          K_.add(row / 3, col / 3, B);
-        }
+      for_each_volume_hessian_block(
+          c.cavity, x, [&](int i, int j, const Eigen::Matrix3d& B) { K_.add(i, j, -p * B); });
     }
   }
   for (const auto& f : faces_) {
@@ -541,14 +535,17 @@ Eigen::VectorXd StaticSolver::solve_tangent(const Eigen::VectorXd& rhs,
       // load step's Newton iteration k, tau starts from the shift that iteration k of the last
       // such search settled on: a step's first iterations, from its predictor, need much
       // larger shifts than its last (problem 2: about 200 and 20 N/m), and consecutive steps
-      // alike. Else from a tenth of the last shift that worked, and at least CG's bound.
+      // alike. Else from a tenth of the last shift that worked (the beat's solves, which have
+      // no iteration number: from that shift itself; in the 80k beat's ejection a search from
+      // a tenth of it failed first 13 times in 16, each failure a factorisation), and at least
+      // CG's bound.
       const double d = K.diagonal().cwiseAbs().maxCoeff();
       const bool at_iteration = iteration >= 0;
       if (at_iteration && iteration_shift_.size() <= std::size_t(iteration))
         iteration_shift_.resize(iteration + 1, 0.0);
       const double first = at_iteration && iteration_shift_[iteration] > 0
                                ? iteration_shift_[iteration]
-                               : std::max(0.1 * shift_, least_shift);
+                               : std::max(at_iteration ? 0.1 * shift_ : shift_, least_shift);
       for (double tau = std::max(1e-8 * d, first); tau < d && !done; tau *= 10) {
         spdlog::debug("iteration {}: indefinite tangent{}, factorising with shift {:.3g} N/m",
                       iteration, indefinite ? " (negative curvature in CG)" : "", tau);
@@ -626,7 +623,13 @@ NewtonReport StaticSolver::iterate(Points& x, double lambda, double forcing_max)
     report.residuals.push_back(r);
     const bool relative = r <= options_.residual_tolerance * r0 &&
                           (it == 0 || last_energy_norm <= options_.energy_tolerance * e0);
-    if (relative || r <= std::max(floor, roundoff)) {
+    // Within ten times the round-off estimate, a Newton iteration that no longer gains has
+    // met the floor: the estimate is a rule of thumb, and which ulps a solve's kernels round
+    // decides whether the last iterations land just above it or just below (the cantilever
+    // test's 10 nm vibration: 3.6e-14 N for ten iterations against 1.5e-14).
+    const bool at_floor = it >= 4 && r <= 10 * std::max(floor, roundoff) &&
+                          r >= 0.5 * report.residuals[report.residuals.size() - 4];
+    if (relative || r <= std::max(floor, roundoff) || at_floor) {
       report.converged = true;
       report.iterations = it;
       break;

@@ -260,13 +260,24 @@ Eigen::VectorXd cavity_volume_gradient(const Cavity& cavity, const Points& x) {
   return g;
 }
 
-Eigen::SparseMatrix<double> cavity_volume_hessian(const Cavity& cavity, const Points& x) {
-  if (cavity.quadratic()) return quadratic_hessian(cavity, x);
+void for_each_volume_hessian_block(
+    const Cavity& cavity, const Points& x,
+    const std::function<void(int, int, const Eigen::Matrix3d&)>& add) {
+  if (cavity.quadratic()) {
+    // The quadratic surface's Hessian, from its sparse form, one scalar at a time.
+    const Eigen::SparseMatrix<double> H = quadratic_hessian(cavity, x);
+    for (int k = 0; k < H.outerSize(); ++k)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(H, k); it; ++it) {
+        Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
+        B(it.row() % 3, it.col() % 3) = it.value();
+        add(static_cast<int>(it.row() / 3), static_cast<int>(it.col() / 3), B);
+      }
+    return;
+  }
   const auto C = barycentres(cavity, x);
   auto pos = [&](int v) -> Eigen::Vector3d {
     return v >= 0 ? Eigen::Vector3d(x.col(v)) : C[-v - 1];
   };
-  std::vector<Eigen::Triplet<double>> trip;
   // Adds block H (rows: vertex p, columns: vertex q), spreading barycentres over their rings.
   auto add_block = [&](int p, int q, const Eigen::Matrix3d& H) {
     auto nodes = [&](int v, auto&& f) {
@@ -274,13 +285,8 @@ Eigen::SparseMatrix<double> cavity_volume_hessian(const Cavity& cavity, const Po
       const auto& ring = cavity.rings[-v - 1];
       for (int n : ring) f(n, 1.0 / static_cast<double>(ring.size()));
     };
-    nodes(p, [&](int i, double wi) {
-      nodes(q, [&](int j, double wj) {
-        for (int r = 0; r < 3; ++r)
-          for (int s = 0; s < 3; ++s)
-            if (H(r, s) != 0) trip.emplace_back(3 * i + r, 3 * j + s, wi * wj * H(r, s));
-      });
-    });
+    nodes(p,
+          [&](int i, double wi) { nodes(q, [&](int j, double wj) { add(i, j, wi * wj * H); }); });
   };
   for_each_closed_triangle(cavity, [&](const ClosedTriangle& t) {
     // V = a.(b x c)/6: d2V/da db = -[c]x/6 and cyclically; the transposes fill the other side.
@@ -290,6 +296,16 @@ Eigen::SparseMatrix<double> cavity_volume_hessian(const Cavity& cavity, const Po
       add_block(a, b, H);
       add_block(b, a, H.transpose());
     }
+  });
+}
+
+Eigen::SparseMatrix<double> cavity_volume_hessian(const Cavity& cavity, const Points& x) {
+  if (cavity.quadratic()) return quadratic_hessian(cavity, x);
+  std::vector<Eigen::Triplet<double>> trip;
+  for_each_volume_hessian_block(cavity, x, [&](int i, int j, const Eigen::Matrix3d& B) {
+    for (int r = 0; r < 3; ++r)
+      for (int s = 0; s < 3; ++s)
+        if (B(r, s) != 0) trip.emplace_back(3 * i + r, 3 * j + s, B(r, s));
   });
   Eigen::SparseMatrix<double> H(3 * x.cols(), 3 * x.cols());
   H.setFromTriplets(trip.begin(), trip.end());

@@ -13,6 +13,7 @@
 // mean of its ring's nodes, its derivative spreads evenly over them.
 #include <Eigen/Sparse>
 
+#include <functional>
 #include <vector>
 
 #include "heart/mesh/mesh.h"
@@ -43,5 +44,11 @@ Eigen::VectorXd cavity_volume_gradient(const Cavity& cavity, const Points& x);
 
 // d2V/dx2, 3N x 3N, symmetric.
 Eigen::SparseMatrix<double> cavity_volume_hessian(const Cavity& cavity, const Points& x);
+
+// The same Hessian as 3 x 3 node blocks add(i, j, B), a pair possibly more than once: for
+// assembling it straight into a block matrix, without a sparse matrix in between.
+void for_each_volume_hessian_block(
+    const Cavity& cavity, const Points& x,
+    const std::function<void(int, int, const Eigen::Matrix3d&)>& add);
 
 }  // namespace heart
