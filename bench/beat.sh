@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Benchmark: one default beat (0.93 s, 120 BDF2 steps of 7.75 ms) of heart-simulate on the phantom
+# Benchmark: one default beat (0.93 s, 180 BDF2 steps of 5.17 ms) of heart-simulate on the phantom
 # meshed at about 20k, 40k and 80k tetrahedra (or the targets given), with fibres and
 # activation from both endocardia as the pipeline makes them. Prints per mesh: wall time and
 # peak memory (/usr/bin/time), Newton iterations per step, factorisations, CG iterations on

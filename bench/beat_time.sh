@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Benchmark: the beat's time schemes on the phantom meshed at about 20k, 40k and 80k
 # tetrahedra (or the targets given). Per mesh: backward Euler at 4 steps per frame (the old
-# default scheme), BDF2 at the defaults (5 steps per frame), with OLD_BIN=DIR also
+# default scheme), BDF2 at the defaults (6 steps per frame), with OLD_BIN=DIR also
 # DIR/heart-simulate (a build of another commit, at this build's default parameters less its
 # time-scheme keys), and a time-converged reference (BDF2 at 16 steps per frame). Prints wall
 # time, peak memory, steps, Newton iterations, factorisations, CG iterations, assembly and

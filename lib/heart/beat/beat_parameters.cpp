@@ -48,9 +48,9 @@ const io::ParameterSchema& beat_schema() {
       {"beat.frames", "1", 30, 0, 1000,
        "image frames per beat; the step is period / (frames x steps_per_frame), or period / 120 "
        "when 0"},
-      {"beat.steps_per_frame", "1", 5, 1, 100,
-       "time steps per image frame (BDF2 at 5: every observation within 0.5% of the "
-       "time-converged beat, docs/beat_time.md)"},
+      {"beat.steps_per_frame", "1", 6, 1, 100,
+       "time steps per image frame (BDF2 at 6: every observation within 0.4% of the "
+       "time-converged beat; at 5 the LV's peak flow was 0.50-0.56% off, docs/beat_time.md)"},
       {"beat.order", "1", 2, 1, 2,
        "time scheme: 1 backward Euler, 2 BDF2 (second order; heart/beat/time_scheme.h)"},
       {"beat.step_tolerance", "1", 0, 0, 0.01,
