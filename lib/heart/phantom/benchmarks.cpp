@@ -17,6 +17,18 @@ namespace heart::phantom {
 
 namespace {
 
+// The shell's cells as region 1 and its surfaces tagged 1 (endocardium), 3 (epicardium) and
+// 4 (base), on out.mesh's points.
+void tag_shell(const ShellMesh& s, TaggedMesh& out) {
+  out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
+  std::vector<Triangle> tris;
+  std::vector<int> tags;
+  for (const auto& [faces, tag] :
+       {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
+    for (const auto& t : *faces) tris.push_back(t), tags.push_back(tag);
+  out.surfaces = extract_surface(out.mesh.points, tris, tags);
+}
+
 // Problem 3's fibre at x (see land_ellipsoid).
 Eigen::Vector3d land_fibre(const Eigen::Vector3d& x, double endo_angle, double epi_angle) {
   using units::mm;
@@ -52,13 +64,7 @@ TaggedMesh land_ellipsoid(int n, int layers, bool mirrored, double endo_angle, d
   ShellMesh s = ellipsoid_shell(shell, 20 * n, 10 * n, layers > 0 ? layers : n, mirrored);
   TaggedMesh out;
   out.mesh = std::move(s.mesh);
-  out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
-  std::vector<Triangle> tris;
-  std::vector<int> tags;
-  for (const auto& [faces, tag] :
-       {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
-    for (const auto& t : *faces) tris.push_back(t), tags.push_back(tag);
-  out.surfaces = extract_surface(out.mesh.points, tris, tags);
+  tag_shell(s, out);
   // Problem 3's fibres at the cell centres and at the points of the quadratic cell's rule.
   DataArray fibre{3, false, {}}, fibre_points{12, false, {}};
   for (const auto& t : out.mesh.tets) {
@@ -113,13 +119,7 @@ TaggedMesh arostica_ellipsoid(int n) {
   p.row(1) = out.mesh.points.row(0);
   p.row(2) = out.mesh.points.row(1);
   out.mesh.points = p;
-  out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
-  std::vector<Triangle> tris;
-  std::vector<int> tags;
-  for (const auto& [faces, tag] :
-       {std::pair{&s.endo, 1}, std::pair{&s.epi, 3}, std::pair{&s.base, 4}})
-    for (const auto& t : *faces) tris.push_back(t), tags.push_back(tag);
-  out.surfaces = extract_surface(out.mesh.points, tris, tags);
+  tag_shell(s, out);
   // The wall coordinate: Laplace with 0 on the endocardium, 1 on the epicardium.
   std::vector<std::pair<int, double>> dirichlet;
   std::vector<char> seen(out.mesh.points.cols(), 0);
