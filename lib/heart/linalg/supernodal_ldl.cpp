@@ -518,7 +518,7 @@ Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
     const T* L = values.data() + value_ptr_[s];
     trsv(false, nscol, L, ld, y.data() + k1);
     if (below == 0) return;
-    t.assign(below, T(0));  // (OpenBLAS's beta = 0 scales y, and 0 NaN is NaN)
+    t.assign(below, T(0));
     gemv(below, nscol, L + nscol, ld, y.data() + k1, t.data());
     const int* r = rows_.data() + row_ptr_[s] + nscol;
     for (int i = 0; i < below; ++i) {
