@@ -49,6 +49,7 @@ add_library(heart STATIC
   image/displacement_field.cpp
   image/distance_transform.cpp
   linalg/blas.cpp
+  linalg/half_precision.cpp
   linalg/sparse_cholesky.cpp
   linalg/supernodal_ldl.cpp
   mech/bcs.cpp

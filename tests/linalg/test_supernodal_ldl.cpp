@@ -4,6 +4,7 @@
 #include <random>
 
 #include "heart/core/error.h"
+#include "heart/linalg/half_precision.h"
 #include "heart/linalg/supernodal_ldl.h"
 
 using namespace heart;
@@ -65,17 +66,17 @@ SaddlePoint saddle_point(int n, double shift, unsigned seed = 1) {
   return sp;
 }
 
-// solve is good to single precision only (it is not double precision), and `steps` steps of
+// solve is good to `accuracy` only (it is not double precision), and `steps` steps of
 // iterative refinement on it recover double precision's accuracy.
 template <class Solve>
 void expect_single_precision_refines(const Solve& solve, const Eigen::SparseMatrix<double>& M,
-                                     int steps) {
+                                     int steps, double accuracy = 1e-4) {
   const Eigen::VectorXd x = Eigen::VectorXd::LinSpaced(M.rows(), -1, 2);
   const Eigen::VectorXd b = M * x;
   Eigen::VectorXd y = solve(b);
   const double first = (y - x).norm() / x.norm();
   EXPECT_GT(first, 1e-12);
-  EXPECT_LT(first, 1e-4);
+  EXPECT_LT(first, accuracy);
   for (int k = 0; k < steps; ++k) y += solve(b - M * y);
   EXPECT_LT((y - x).norm(), 1e-11 * x.norm());
 }
@@ -116,13 +117,22 @@ TEST(SupernodalLDL, SolvesTheSaddlePointAndCountsItsInertia) {
 // The single-precision solve (a preconditioner) is the double one to single precision's
 // accuracy on a well-conditioned matrix, and a few steps of iterative refinement on it recover
 // the double-precision solution; without a factor it refuses.
+// With half-precision solves (where the CPU has them), binary16's accuracy and a few more
+// steps of refinement.
 TEST(SupernodalLDL, SinglePrecisionSolvePreconditions) {
   const SaddlePoint sp = saddle_point(12, 0.1);
   SupernodalLDL ldl;
   EXPECT_THROW(ldl.solve_single(Eigen::VectorXd::Ones(sp.M.rows())), RuntimeError);
   ASSERT_FALSE(ldl.factorize(sp.M).breakdown);
+  ldl.set_half_solves(false);
+  EXPECT_FALSE(ldl.half_solves());
   expect_single_precision_refines([&](const Eigen::VectorXd& b) { return ldl.solve_single(b); },
                                   sp.M, 4);
+  ldl.set_half_solves(true);
+  if (!half::available()) GTEST_SKIP() << "no AVX2/FMA/F16C: half-precision solves not tried";
+  EXPECT_TRUE(ldl.half_solves());
+  expect_single_precision_refines([&](const Eigen::VectorXd& b) { return ldl.solve_single(b); },
+                                  sp.M, 6, 5e-3);
 }
 
 // Factorised in single precision: the same inertia as in double (Sylvester's count, also for
@@ -142,7 +152,10 @@ TEST(SupernodalLDL, SinglePrecisionFactorKeepsTheInertia) {
   const auto r = ldl.factorize(sp.M, 0, 0, true);
   ASSERT_FALSE(r.breakdown);
   EXPECT_EQ(r.negative_pivots, sp.pressures);
-  expect_single_precision_refines([&](const Eigen::VectorXd& b) { return ldl.solve(b); }, sp.M, 5);
+  // The solve in the factor's precision, half where the CPU has it.
+  const double accuracy = ldl.half_solves() ? 5e-3 : 1e-4;
+  expect_single_precision_refines([&](const Eigen::VectorXd& b) { return ldl.solve(b); }, sp.M,
+                                  ldl.half_solves() ? 7 : 5, accuracy);
   // A double-precision factorisation after it is double again.
   ldl.factorize(sp.M);
   EXPECT_FALSE(ldl.single());
@@ -201,4 +214,43 @@ TEST(SupernodalLDL, ReportsAVanishingPivot) {
   M.makeCompressed();
   SupernodalLDL ldl;
   EXPECT_TRUE(ldl.factorize(M).breakdown);
+}
+
+// The half-precision kernels against float triangular solves on dense blocks of every shape
+// the panels of four meet: remainders of 1-3 columns, no rows below, rows not a multiple of 8,
+// and columns of very different magnitudes (the scale per column).
+TEST(HalfPrecision, BlockSolvesMatchSinglePrecision) {
+  if (!half::available()) GTEST_SKIP() << "no AVX2/FMA/F16C";
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (int cols : {1, 3, 4, 5, 8, 11, 17})
+    for (int below : {0, 1, 7, 8, 23}) {
+      const int rows = cols + below;
+      Eigen::MatrixXf L = Eigen::MatrixXf::Zero(rows, cols);
+      for (int j = 0; j < cols; ++j) {
+        const float magnitude = std::pow(10.0f, float(j % 5) - 2);
+        for (int i = j; i < rows; ++i) L(i, j) = magnitude * (i == j ? 2 + u(rng) : 0.3f * u(rng));
+      }
+      Eigen::MatrixXf stored = L;
+      for (int j = 0; j < cols; ++j)  // above the diagonal: whatever the factorisation left
+        for (int i = 0; i < j; ++i) stored(i, j) = 1e30f;
+      std::vector<std::uint16_t> h(static_cast<size_t>(rows) * cols);
+      std::vector<float> scale(cols);
+      half::compress(rows, cols, stored.data(), h.data(), scale.data());
+      const Eigen::VectorXf b = Eigen::VectorXf::LinSpaced(cols, 1, 2);
+      const auto L11 = L.topRows(cols).triangularView<Eigen::Lower>();
+      const Eigen::VectorXf y = L11.solve(b);
+      const Eigen::VectorXf t = L.bottomRows(below) * y;
+      Eigen::VectorXf yh = b, th(below);
+      half::forward(cols, below, h.data(), scale.data(), yh.data(), th.data());
+      EXPECT_LT((yh - y).norm(), 3e-3 * y.norm()) << cols << " " << below;
+      if (below > 0) {
+        EXPECT_LT((th - t).norm(), 3e-3 * t.norm()) << cols << " " << below;
+      }
+      const Eigen::VectorXf tb = Eigen::VectorXf::LinSpaced(below, -1, 1);
+      const Eigen::VectorXf x = L11.transpose().solve(b - L.bottomRows(below).transpose() * tb);
+      Eigen::VectorXf xh = b;
+      half::backward(cols, below, h.data(), scale.data(), tb.data(), xh.data());
+      EXPECT_LT((xh - x).norm(), 3e-3 * x.norm()) << cols << " " << below;
+    }
 }

@@ -11,6 +11,7 @@
 #include "heart/core/error.h"
 #include "heart/core/parallel.h"
 #include "heart/linalg/blas.h"
+#include "heart/linalg/half_precision.h"
 
 namespace heart {
 
@@ -92,6 +93,31 @@ void gemv_transposed(int m, int n, float alpha, const float* A, int ld, const fl
   FloatVectorMap(y, n).noalias() += alpha *
                                     FloatMatrixMap(A, m, n, Eigen::OuterStride<>(ld)).transpose() *
                                     FloatVectorMap(const_cast<float*>(x), m);
+}
+
+// One supernode's part of the solves, whatever the factor's storage: column k1 on, nscol
+// columns, `below` rows under the diagonal block, stored from `offset`. Forward: y = L11^-1 y,
+// t = L21 y; backward: y = L11^-T (y - L21' t).
+template <class T>
+void block_forward(const std::vector<T>& v, long offset, int, int nscol, int below, T* y, T* t) {
+  const T* L = v.data() + offset;
+  trsv(false, nscol, L, nscol + below, y);
+  if (below > 0) gemv(below, nscol, L + nscol, nscol + below, y, t);
+}
+template <class T>
+void block_backward(const std::vector<T>& v, long offset, int, int nscol, int below, const T* t,
+                    T* y) {
+  const T* L = v.data() + offset;
+  if (below > 0) gemv_transposed(below, nscol, T(-1), L + nscol, nscol + below, t, y);
+  trsv(true, nscol, L, nscol + below, y);
+}
+void block_forward(const half::Blocks& v, long offset, int k1, int nscol, int below, float* y,
+                   float* t) {
+  half::forward(nscol, below, v.values.data() + offset, v.scale.data() + k1, y, t);
+}
+void block_backward(const half::Blocks& v, long offset, int k1, int nscol, int below,
+                    const float* t, float* y) {
+  half::backward(nscol, below, v.values.data() + offset, v.scale.data() + k1, t, y);
 }
 
 }  // namespace
@@ -364,6 +390,7 @@ SupernodalLDL::Result SupernodalLDL::factorize(const Eigen::SparseMatrix<double>
     analyze(M);
   if (!M.isCompressed()) fail_runtime("SupernodalLDL: a compressed matrix is needed");
   single_factor_ = single;
+  half_.clear();
   Result result;
   if (single) {
     std::vector<double>().swap(values_);
@@ -496,17 +523,39 @@ Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
 
 Eigen::VectorXd SupernodalLDL::solve_single(const Eigen::VectorXd& b) const {
   if (!factored_) fail_runtime("SupernodalLDL: no factor to solve with");
+  if (half_solves_ && half::available()) {
+    if (half_.empty()) make_half();
+    return solve_with(half_, b);
+  }
   if (single_.empty()) single_.assign(values_.begin(), values_.end());
   return solve_with(single_, b);
+}
+
+void SupernodalLDL::make_half() const {
+  half_.values.resize(static_cast<size_t>(value_count_));
+  half_.scale.resize(static_cast<size_t>(n_));
+  std::vector<float> block;
+  for (int s = 0; s < nsuper_; ++s) {
+    const int rows = row_ptr_[s + 1] - row_ptr_[s], cols = super_[s + 1] - super_[s];
+    const long at = value_ptr_[s], count = static_cast<long>(rows) * cols;
+    const float* L = single_.data() + at;
+    if (!single_factor_) {  // a double factor: this block rounded to single first
+      block.assign(values_.begin() + at, values_.begin() + at + count);
+      L = block.data();
+    }
+    half::compress(rows, cols, L, half_.values.data() + at, half_.scale.data() + super_[s]);
+  }
+  // The single-precision values are not read again until the next factorisation.
+  if (single_factor_) std::vector<float>().swap(single_);
 }
 
 // The subtrees' supernodes by group on threads, the top's alone. Forward: a subtree's
 // updates of its own rows go in place, those of the top's rows into its group's accumulator,
 // added after in group order; backward: the top first, then the subtrees. The sums are grouped
 // the same way whatever the thread count, so the solution does not depend on it.
-template <class T>
-Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
-                                          const Eigen::VectorXd& b) const {
+template <class Store>
+Eigen::VectorXd SupernodalLDL::solve_with(const Store& values, const Eigen::VectorXd& b) const {
+  using T = typename Store::value_type;
   if (b.size() != n_) fail_runtime("SupernodalLDL: a right-hand side of the wrong size");
   std::vector<T> y(n_);
   for (int k = 0; k < n_; ++k) y[k] = static_cast<T>(b[perm_[k]]);
@@ -514,12 +563,10 @@ Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
   std::vector<std::vector<T>> outside(groups);
   auto forward = [&](int s, std::vector<T>& t, T* elsewhere, int group) {
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
-    const int ld = row_ptr_[s + 1] - row_ptr_[s], below = ld - nscol;
-    const T* L = values.data() + value_ptr_[s];
-    trsv(false, nscol, L, ld, y.data() + k1);
+    const int below = row_ptr_[s + 1] - row_ptr_[s] - nscol;
+    t.resize(below);
+    block_forward(values, value_ptr_[s], k1, nscol, below, y.data() + k1, t.data());
     if (below == 0) return;
-    t.assign(below, T(0));
-    gemv(below, nscol, L + nscol, ld, y.data() + k1, t.data());
     const int* r = rows_.data() + row_ptr_[s] + nscol;
     for (int i = 0; i < below; ++i) {
       if (elsewhere && in_subtree_[supernode_of_[r[i]]] != group)
@@ -530,15 +577,11 @@ Eigen::VectorXd SupernodalLDL::solve_with(const std::vector<T>& values,
   };
   auto backward = [&](int s, std::vector<T>& t) {
     const int k1 = super_[s], nscol = super_[s + 1] - k1;
-    const int ld = row_ptr_[s + 1] - row_ptr_[s], below = ld - nscol;
-    const T* L = values.data() + value_ptr_[s];
-    if (below > 0) {
-      const int* r = rows_.data() + row_ptr_[s] + nscol;
-      t.resize(below);
-      for (int i = 0; i < below; ++i) t[i] = y[r[i]];
-      gemv_transposed(below, nscol, T(-1), L + nscol, ld, t.data(), y.data() + k1);
-    }
-    trsv(true, nscol, L, ld, y.data() + k1);
+    const int below = row_ptr_[s + 1] - row_ptr_[s] - nscol;
+    const int* r = rows_.data() + row_ptr_[s] + nscol;
+    t.resize(below);
+    for (int i = 0; i < below; ++i) t[i] = y[r[i]];
+    block_backward(values, value_ptr_[s], k1, nscol, below, t.data(), y.data() + k1);
   };
   // L y = P b.
   parallel_for(

@@ -20,6 +20,8 @@
 
 #include <vector>
 
+#include "heart/linalg/half_precision.h"
+
 namespace heart {
 
 class SupernodalLDL {
@@ -45,8 +47,16 @@ class SupernodalLDL {
   // The solve in single precision: with the single-precision factor, or with a copy of the
   // double-precision factor rounded, for preconditioning (CG makes up the accuracy). The
   // triangular solves are memory bound, and this reads half the bytes; the rounding costs CG
-  // 1-2% more iterations in the beat, 12% in problem 2.
+  // 1-2% more iterations in the beat, 12% in problem 2. With half-precision solves (the
+  // default, where the CPU has the instructions: heart/linalg/half_precision.h), from a
+  // binary16 copy made at the first such solve (the single-precision values are then freed),
+  // a quarter of the double factor's bytes.
   Eigen::VectorXd solve_single(const Eigen::VectorXd& b) const;
+  void set_half_solves(bool on) {
+    half_solves_ = on;
+    half_.clear();
+  }
+  bool half_solves() const { return half_solves_ && half::available(); }
 
   double factor_nonzeros() const { return lnz_; }  // of L, as CHOLMOD counts them
   double factor_flops() const { return flops_; }
@@ -76,8 +86,10 @@ class SupernodalLDL {
                       const std::vector<int>& map, Workspace<T>& w);
   template <class T>
   void factor_supernode(int s, Workspace<T>& w, Result& result);
-  template <class T>
-  Eigen::VectorXd solve_with(const std::vector<T>& values, const Eigen::VectorXd& b) const;
+  // By the factor in `values` (a std::vector<double or float> or half::Blocks).
+  template <class Store>
+  Eigen::VectorXd solve_with(const Store& values, const Eigen::VectorXd& b) const;
+  void make_half() const;
 
   int n_ = 0, nsuper_ = 0;
   std::vector<int> perm_;     // row k of P M P' is row perm_[k] of M
@@ -101,6 +113,8 @@ class SupernodalLDL {
   // Else values_ rounded, made by the first solve_single after a factorisation (the object is
   // not for solves from several threads at once).
   mutable std::vector<float> single_;
+  bool half_solves_ = true;
+  mutable half::Blocks half_;  // made by the first solve_single after a factorisation
   std::vector<double> sign_;   // per column of L
   std::vector<double> scale_;  // per column: |diagonal of M|, for the breakdown test
   long value_count_ = 0;
