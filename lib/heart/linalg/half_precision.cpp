@@ -83,7 +83,6 @@ HEART_HALF_TARGET void compress(int rows, int cols, const float* L, std::uint16_
     scale[j] = s;
     std::fill(o, o + j, std::uint16_t(0));
     int i = j;
-    for (; i < rows && i % 8 != 0; ++i) o[i] = _cvtss_sh(c[i] * inv, _MM_FROUND_TO_NEAREST_INT);
     const __m256 vi = _mm256_set1_ps(inv);
     for (; i + 8 <= rows; i += 8)
       _mm_storeu_si128(

@@ -1,9 +1,10 @@
 #pragma once
 // A triangular factor's blocks in half precision (IEEE binary16) for the solves that only
 // precondition CG. Those solves read every entry of the factor once and run at the memory's
-// speed, so halving the bytes halves their time; a scale per column (its largest magnitude)
-// keeps binary16's narrow exponent range out of the way. The beat's CG needed 2-4% more
-// iterations than with the single-precision factor (docs/beat_time.md).
+// speed: with half the bytes a CG iteration of the 80k beat went from 15.3 to 11.0 ms. A scale
+// per column (its largest magnitude) keeps binary16's narrow exponent range out of the way.
+// The beat's CG needed 2-4% more iterations than with the single-precision factor
+// (docs/beat_time.md).
 //
 // The kernels use AVX2, FMA and F16C, chosen at run time: available() says whether this CPU
 // has them; without them the caller keeps its single-precision solves.
