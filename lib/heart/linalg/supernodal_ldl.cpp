@@ -523,10 +523,8 @@ Eigen::VectorXd SupernodalLDL::solve(const Eigen::VectorXd& b) const {
 
 Eigen::VectorXd SupernodalLDL::solve_single(const Eigen::VectorXd& b) const {
   if (!factored_) fail_runtime("SupernodalLDL: no factor to solve with");
-  if (half_solves_ && half::available()) {
-    if (half_.empty()) make_half();
-    return solve_with(half_, b);
-  }
+  if (half_.empty() && half_solves()) make_half();
+  if (!half_.empty()) return solve_with(half_, b);
   if (single_.empty()) single_.assign(values_.begin(), values_.end());
   return solve_with(single_, b);
 }

@@ -52,10 +52,9 @@ class SupernodalLDL {
   // binary16 copy made at the first such solve (the single-precision values are then freed),
   // a quarter of the double factor's bytes.
   Eigen::VectorXd solve_single(const Eigen::VectorXd& b) const;
-  void set_half_solves(bool on) {
-    half_solves_ = on;
-    half_.clear();
-  }
+  // Whether solve_single makes and reads the half-precision copy. A copy already made stays
+  // in use until the next factorisation: the single-precision values it came from are gone.
+  void set_half_solves(bool on) { half_solves_ = on; }
   bool half_solves() const { return half_solves_ && half::available(); }
 
   double factor_nonzeros() const { return lnz_; }  // of L, as CHOLMOD counts them

@@ -412,8 +412,8 @@ Eigen::VectorXd StaticSolver::factor_solve(const Eigen::VectorXd& b) const {
   if (factor_ != Factor::saddle_point) return cholesky_.solve(b);
   Eigen::VectorXd e = Eigen::VectorXd::Zero(ldl_.size());
   e.head(b.size()) = b;
-  // In single precision: factor_solve only preconditions CG (on an old factor, or refining a
-  // fresh one), which makes up the accuracy.
+  // In single (where the CPU has it, half) precision: factor_solve only preconditions CG (on an
+  // old factor, or refining a fresh one), which makes up the accuracy.
   return ldl_.solve_single(e).head(b.size());
 }
 
