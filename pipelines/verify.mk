@@ -51,15 +51,20 @@ $(LAND)/land2015.csv: $(LAND)/p1.csv $(LAND)/p2.csv $(LAND)/p3.csv
 
 # Verification of the dynamics: the Arostica et al. 2025 cardiac elastodynamics benchmark,
 # monoventricle, steps 0A (active stress), 0B (cavity pressure), 1 (both).
-#   make -f Makefile.pipeline verify-arostica [AROSTICA_RESOLUTION=N]
+#   make -f Makefile.pipeline verify-arostica [AROSTICA_GMSH=H | AROSTICA_RESOLUTION=N]
 # -> verification/arostica_step_{0A,0B,1}.csv (time,p0_ux,p0_uy,p0_uz,p1_ux,p1_uy,p1_uz in s and
 #    mm, every 10 ms, the benchmark's frame: long axis x, apex at -x), verification/arostica.csv
 #    (per step and point: the distance to CardioMechanics' published curves, a code inside the
 #    benchmark's cohort; pipelines/curve_error.awk), verification/arostica.png (the curves) and
-#    each run's solver figures beside them. N: heart-phantom --arostica-ellipsoid --resolution
-#    (3312 N^3-ish tetrahedra: 3312, 27072, 92016 at N = 1, 2, 3).
+#    each run's solver figures beside them. The mesh: Gmsh's of element size AROSTICA_GMSH = H
+#    mm (default 5: 15,151 tetrahedra; 3.5: 40,524; 2.5: 103,984), made by
+#    samples/verification/arostica_ellipsoid.geo as the benchmark's toolkit makes the mesh the
+#    cohort ran on; or, given AROSTICA_RESOLUTION=N, heart-phantom's structured one (3312,
+#    27072, 92016 tetrahedra at N = 1, 2, 3), whose flat facets stiffen the normal springs
+#    against a twist (docs/arostica.md).
 AROSTICA_RESOLUTION ?= 2
-AROS := $(VERIFY)/arostica_N$(AROSTICA_RESOLUTION)
+AROSTICA_GMSH ?= $(if $(filter command line environment,$(origin AROSTICA_RESOLUTION)),,5)
+AROS := $(VERIFY)/arostica_$(if $(AROSTICA_GMSH),gmsh$(AROSTICA_GMSH),N$(AROSTICA_RESOLUTION))
 AROSTICA_STEPS := 0A 0B 1
 AROSTICA_REF := $(LAND_SAMPLES)/arostica_reference
 .PHONY: verify-arostica
@@ -72,9 +77,19 @@ verify-arostica: $(AROS)/arostica.csv $(AROS)/arostica.png
 $(AROS):
 	mkdir -p $@
 
+ifeq ($(AROSTICA_GMSH),)
 $(AROS)/lv.vtu $(AROS)/lv_surfaces.vtp &: | $(AROS)
 	$(BIN)/heart-phantom --arostica-ellipsoid --resolution $(AROSTICA_RESOLUTION) \
 	  -o $(AROS)/lv.vtu --surfaces $(AROS)/lv_surfaces.vtp
+else
+$(AROS)/lv.msh: $(LAND_SAMPLES)/arostica_ellipsoid.geo | $(AROS)
+	gmsh -3 -setnumber h $(AROSTICA_GMSH) -format msh41 $< -o $@.tmp.msh > $(AROS)/gmsh.log
+	mv $@.tmp.msh $@
+
+$(AROS)/lv.vtu $(AROS)/lv_surfaces.vtp &: $(AROS)/lv.msh
+	$(BIN)/heart-phantom --arostica-ellipsoid --gmsh $< \
+	  -o $(AROS)/lv.vtu --surfaces $(AROS)/lv_surfaces.vtp
+endif
 
 $(AROS)/arostica_step_%.csv $(AROS)/step_%_solver.csv: $(LAND_SAMPLES)/arostica_step_%.yaml $(AROS)/lv.vtu $(AROS)/lv_surfaces.vtp
 	$(LAUNCHER) $(BIN)/heart-simulate --dynamic $< --mesh $(AROS)/lv.vtu \

@@ -11,7 +11,7 @@ if [ "${1:-}" = "--sanitize" ]; then type=Sanitize dir="$root/build-sanitize"; f
 targets=()
 if [ "${2:-}" = "io" ]; then
   targets=(--target test_io)
-  for h in csv parameters vtu vtp vtk_legacy pvd metaimage nifti; do targets+=("replay_$h"); done
+  for h in csv parameters vtu vtp vtk_legacy pvd metaimage nifti gmsh; do targets+=("replay_$h"); done
 fi
 "$root/scripts/install-deps.sh"
 cmake -S "$root" -B "$dir" -DCMAKE_BUILD_TYPE="$type" >/dev/null

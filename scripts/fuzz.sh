@@ -2,7 +2,7 @@
 # Fuzzes the readers of user files with libFuzzer (Clang, ASan+UBSan; docs/hostile_input.md).
 # Usage: scripts/fuzz.sh [SECONDS] [HARNESS...]
 #   SECONDS  each harness's run (default 60); FUZZ_RUNS=N runs N inputs each instead
-#   HARNESS  csv parameters vtu vtp vtk_legacy pvd metaimage nifti stage_inputs (default: all
+#   HARNESS  csv parameters vtu vtp vtk_legacy pvd metaimage nifti gmsh stage_inputs (default: all
 #            but stage_inputs, which builds the whole library; FUZZ_ALL=1 adds it)
 # Builds in build-fuzz/, runs nproc harnesses at a time, each from its seeds
 # (tests/fuzz/corpus/NAME) into a growing corpus build-fuzz/corpus/NAME. A crash, a leak, a
@@ -16,7 +16,7 @@ seconds=60
 if [[ ${1:-} =~ ^[0-9]+$ ]]; then seconds=$1; shift; fi
 harnesses=("$@")
 if ((${#harnesses[@]} == 0)); then
-  harnesses=(csv parameters vtu vtp vtk_legacy pvd metaimage nifti)
+  harnesses=(csv parameters vtu vtp vtk_legacy pvd metaimage nifti gmsh)
   [ -n "${FUZZ_ALL:-}" ] && harnesses+=(stage_inputs)
 fi
 dir="$root/build-fuzz"
@@ -30,7 +30,7 @@ cmake --build "$dir" -j "$(nproc)" --target "${targets[@]}" -- --no-print-direct
 dict_of() {
   case $1 in
     vtu | vtp | pvd) echo xml ;; vtk_legacy) echo legacy ;; metaimage | nifti) echo image ;;
-    parameters) echo yaml ;; csv | stage_inputs) echo csv ;;
+    parameters) echo yaml ;; csv | stage_inputs) echo csv ;; gmsh) echo gmsh ;;
   esac
 }
 run_one() {

@@ -15,6 +15,7 @@ packages=(
   libgtest-dev zlib1g-dev libexpat1-dev
   libnlopt-dev libnlopt-cxx-dev gnuplot-nox
   slurm-wlm munge
+  gmsh   # the Arostica benchmark on the toolkit's kind of mesh (verify-arostica AROSTICA_GMSH=5)
   clang libclang-rt-14-dev   # libFuzzer (scripts/fuzz.sh)
 )
 

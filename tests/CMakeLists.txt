@@ -18,7 +18,7 @@ endfunction()
 heart_test(test_core core/test_units.cpp)
 heart_test(test_cli cli/test_output_files.cpp)
 add_executable(test_io io/test_csv.cpp io/test_parameters.cpp io/test_vtk_files.cpp
-               io/test_image_files.cpp io/test_hostile_input.cpp)
+               io/test_image_files.cpp io/test_hostile_input.cpp io/test_gmsh_files.cpp)
 target_link_libraries(test_io PRIVATE heart_test_support)
 gtest_discover_tests(test_io DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS io)
 add_subdirectory(fuzz)

@@ -9,6 +9,7 @@
 #include "heart/core/error.h"
 #include "heart/core/units.h"
 #include "heart/io/csv.h"
+#include "heart/io/gmsh_files.h"
 #include "heart/io/image_files.h"
 #include "heart/io/vtk_files.h"
 #include "heart/mesh/heart_surfaces.h"
@@ -50,7 +51,9 @@ int main(int argc, char** argv) {
       "--land-beam H: the Land et al. 2015 beam at spacing H mm, mesh.vtu + surfaces.vtp.\n"
       "--arostica-ellipsoid: the Arostica et al. 2025 elastodynamics benchmark's ventricle (long\n"
       "axis x, apex at -x, cell fibre and sheet as the benchmark defines them) as mesh.vtu +\n"
-      "surfaces.vtp (tags 1 endocardium, 3 epicardium, 4 base).\n"
+      "surfaces.vtp (tags 1 endocardium, 3 epicardium, 4 base); with --gmsh FILE.msh on a Gmsh\n"
+      "mesh of it (samples/verification/arostica_ellipsoid.geo makes one as the benchmark's\n"
+      "toolkit does; mm, physical surfaces 1, 3, 4).\n"
       "--slab LxWxH: a box of tetrahedra with a uniform fibre (for Eikonal checks).\n"
       "--beating DIR: a two-chamber heart beating by an analytic affine motion (cavity volumes\n"
       "known exactly), as the inputs heart-volumes takes.\n"
@@ -65,10 +68,12 @@ int main(int argc, char** argv) {
       "  heart-phantom --land-ellipsoid --resolution 2 -o land.vtu --surfaces land_surfaces.vtp\n"
       "  heart-phantom --land-beam 0.25 -o beam.vtu --surfaces beam_surfaces.vtp\n"
       "  heart-phantom --arostica-ellipsoid --resolution 2 -o lv.vtu --surfaces lv_surfaces.vtp\n"
+      "  gmsh -3 -setnumber h 5 samples/verification/arostica_ellipsoid.geo -o lv.msh\n"
+      "  heart-phantom --arostica-ellipsoid --gmsh lv.msh -o lv.vtu --surfaces lv_surfaces.vtp\n"
       "  heart-phantom --slab 20x7x3 --spacing 0.5 --fibre 1,0,0 -o slab.vtu\n"
       "  heart-phantom --beating sample/ --frames 30 --period 0.93");
   auto& app = tool.app();
-  std::string output, surfaces, beating, slab, voxel = "1", labels_text, volumes_path;
+  std::string output, surfaces, beating, slab, voxel = "1", labels_text, volumes_path, gmsh;
   std::string fibre = "1,0,0";
   bool land = false, mirrored = false, arostica = false;
   double beam_spacing_mm = 0;
@@ -97,6 +102,9 @@ int main(int argc, char** argv) {
   app.add_flag("--arostica-ellipsoid", arostica,
                "Write the Arostica 2025 benchmark's ventricle (3312, 27072, 92016 tetrahedra at N "
                "= 1, 2, 3)");
+  app.add_option("--gmsh", gmsh,
+                 "Arostica ellipsoid: the Gmsh mesh (.msh 4.1 or 2.2, mm) to put it on, in place "
+                 "of --resolution's structured one");
   app.add_option("--land-beam", beam_spacing_mm,
                  "Write the Land 2015 beam (10 x 1 x 1 mm) at this spacing in mm, with surfaces "
                  "tagged 1 (clamped x = 0), 2 (pressurised z = 0), 3 (the rest)");
@@ -123,6 +131,9 @@ int main(int argc, char** argv) {
     using namespace heart;
     const bool beam = beam_spacing_mm != 0;
     const int modes = !beating.empty() + land + arostica + !slab.empty() + beam;
+    if (!gmsh.empty() && !arostica) fail_input("--gmsh goes with --arostica-ellipsoid");
+    if (!gmsh.empty() && app.count("--resolution"))
+      fail_input("--gmsh and --resolution: the mesh is either Gmsh's or the structured one");
     if (modes > 1)
       fail_input(
           "choose one of --beating, --land-ellipsoid, --arostica-ellipsoid, --land-beam, --slab");
@@ -137,6 +148,12 @@ int main(int argc, char** argv) {
       if (surfaces.empty())
         fail_input("--land-ellipsoid, --arostica-ellipsoid and --land-beam need --surfaces");
       const auto m = land       ? phantom::land_ellipsoid(resolution, wall_layers, mirrored)
+                     : arostica && !gmsh.empty()
+                         ? [&] {
+                             auto g = io::read_gmsh(gmsh);
+                             return phantom::arostica_ellipsoid(std::move(g.mesh), g.triangles,
+                                                                g.triangle_tags, gmsh);
+                           }()
                      : arostica ? phantom::arostica_ellipsoid(resolution)
                                 : phantom::land_beam(beam_spacing_mm * units::mm);
       io::write_tet_mesh(out.add(output), m.mesh);

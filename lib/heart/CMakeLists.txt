@@ -7,6 +7,7 @@ add_library(heart_io STATIC
   core/units.cpp
   io/csv.cpp
   io/files.cpp
+  io/gmsh_files.cpp
   io/image_files.cpp
   io/input_limits.cpp
   io/legacy_vtk.cpp

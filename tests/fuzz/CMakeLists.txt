@@ -31,7 +31,7 @@ function(heart_harness name library label)
   endif()
 endfunction()
 
-foreach(name csv parameters vtu vtp vtk_legacy pvd metaimage nifti)
+foreach(name csv parameters vtu vtp vtk_legacy pvd metaimage nifti gmsh)
   heart_harness(${name} heart_io io)
 endforeach()
 heart_harness(stage_inputs heart stages)

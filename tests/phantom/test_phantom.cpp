@@ -2,7 +2,10 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <map>
+#include <set>
+#include <string>
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
@@ -131,4 +134,77 @@ TEST(LandEllipsoid, ProblemThreeFibresFollowTheLinearHelixRule) {
     }
   }
   EXPECT_GT(checked, 100);
+}
+
+TEST(ArosticaEllipsoid, FibresOnAMeshMadeElsewhereAreTheBenchmarks) {
+  // The structured mesh handed in as a Gmsh mesh would be (cells, faces and tags only, some
+  // faces wound inwards, one cell negative): the same fibres and surfaces come out.
+  const phantom::TaggedMesh ref = phantom::arostica_ellipsoid(1);
+  TetMesh bare;
+  bare.points = ref.mesh.points;
+  bare.tets = ref.mesh.tets;
+  std::swap(bare.tets[5][2], bare.tets[5][3]);
+  std::vector<Triangle> faces;
+  std::vector<int> tags;
+  for (int tag : {4, 1, 3})
+    for (Triangle t : tagged_mesh_triangles(ref.surfaces, tag, bare.points.cols(), "ref")) {
+      if (faces.size() % 3 == 0) std::swap(t[1], t[2]);
+      faces.push_back(t);
+      tags.push_back(tag);
+    }
+  const phantom::TaggedMesh got = phantom::arostica_ellipsoid(bare, faces, tags, "lv.msh");
+  EXPECT_EQ(got.mesh.tets, ref.mesh.tets);
+  for (const char* name : {"fibre", "sheet", "fibre_points", "sheet_points"}) {
+    const auto &a = got.mesh.cell_data.at(name).values, &b = ref.mesh.cell_data.at(name).values;
+    ASSERT_EQ(a.size(), b.size()) << name;
+    for (std::size_t i = 0; i < a.size(); ++i) ASSERT_NEAR(a[i], b[i], 1e-12) << name << " " << i;
+  }
+  for (int tag : {1, 3, 4}) {
+    auto a = tagged_mesh_triangles(got.surfaces, tag, bare.points.cols(), "got");
+    auto b = tagged_mesh_triangles(ref.surfaces, tag, bare.points.cols(), "ref");
+    std::sort(a.begin(), a.end());
+    std::sort(b.begin(), b.end());
+    EXPECT_EQ(a, b) << "tag " << tag;  // wound outwards again, as the structured ones are
+  }
+
+  // Refused: a tag outside 1, 3, 4; a surface missing; a face inside the wall.
+  auto refused = [&](std::vector<Triangle> f, std::vector<int> t, const std::string& what) {
+    try {
+      phantom::arostica_ellipsoid(bare, f, t, "lv.msh");
+      ADD_FAILURE() << "accepted; expected " << what;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("lv.msh"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  auto bad = tags;
+  bad[0] = 2;
+  refused(faces, bad, "has the tag 2");
+  std::vector<Triangle> no_base;
+  std::vector<int> no_base_tags;
+  for (std::size_t f = 0; f < faces.size(); ++f)
+    if (tags[f] != 4) no_base.push_back(faces[f]), no_base_tags.push_back(tags[f]);
+  refused(no_base, no_base_tags, "no triangle has the tag 4");
+  std::set<Triangle> outer;
+  for (const auto& b : boundary_faces(got.mesh)) {
+    Triangle t = b.tri;
+    std::sort(t.begin(), t.end());
+    outer.insert(t);
+  }
+  auto inner = faces;
+  auto inner_tags = tags;
+  for (const auto& t : ref.mesh.tets) {
+    Triangle f{t[0], t[1], t[2]};
+    std::sort(f.begin(), f.end());
+    if (outer.count(f)) continue;
+    inner.push_back(f);
+    inner_tags.push_back(3);
+    break;
+  }
+  refused(inner, inner_tags, "is not a boundary face of the tetrahedra");
+  auto dropped = faces;
+  dropped.pop_back();
+  auto dropped_tags = tags;
+  dropped_tags.pop_back();
+  refused(dropped, dropped_tags, "1 boundary faces of the tetrahedra have no tagged triangle");
 }

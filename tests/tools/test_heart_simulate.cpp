@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -336,4 +337,43 @@ TEST(HeartSimulate, SegmentationLikeAnatomyBeats) {
   run_sample_beat(d, "--segmentation --voxel 1.5");
   if (HasFatalFailure()) return;
   expect_physiological(d, 3.0, 1.0, 0.10);
+}
+
+TEST(HeartSimulate, ArosticaStep0BOnTheToolkitsMeshSnapsOnTime) {
+  // The Arostica 2025 monoventricle on the Gmsh mesh that
+  // samples/verification/arostica_ellipsoid.geo makes at 5 mm (the benchmark toolkit's recipe,
+  // the mesh the cohort ran on): step 0B's filling to 0.16 s, then the snap into a twist at
+  // 0.24-0.25 s that the structured meshes' faceted springs delayed (docs/arostica.md).
+  // CardioMechanics' published run: p0_ux 0.819 mm at 0.16 s; p0 (4.34, 0.50, -13.60) mm at
+  // 0.25 s. Ours (verified on this mesh, 1 ms steps): 0.8246; (7.130, 0.100, -12.933).
+  const fs::path d = test::temp_dir();
+  const std::string ds = d.string(), src = HEART_SOURCE_DIR;
+  const std::string gmsh = fmt::format(
+      "gmsh -3 -setnumber h 5 -format msh41 {}/samples/verification/arostica_ellipsoid.geo -o "
+      "{}/lv.msh > {}/gmsh.log 2>&1",
+      src, ds, ds);
+  ASSERT_EQ(std::system(gmsh.c_str()), 0)
+      << "gmsh (scripts/install-deps.sh installs it): " << test::read_text(d / "gmsh.log");
+  auto r = test::run_tool("heart-phantom", fmt::format("-q --arostica-ellipsoid --gmsh {0}/lv.msh "
+                                                       "-o {0}/lv.vtu --surfaces {0}/s.vtp",
+                                                       ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::string yaml = test::read_text(src + "/samples/verification/arostica_step_0B.yaml");
+  yaml.replace(yaml.find("duration: 1 s"), 13, "duration: 0.25 s");
+  std::ofstream(d / "0B.yaml") << yaml;
+  r = test::run_tool("heart-simulate", fmt::format("-q --dynamic {0}/0B.yaml --mesh {0}/lv.vtu "
+                                                   "--surfaces {0}/s.vtp -o {0}/0B.csv",
+                                                   ds));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const io::Table t = io::read_csv(d / "0B.csv");
+  const auto time = t.numbers("time"), ux = t.numbers("p0_ux"), uy = t.numbers("p0_uy"),
+             uz = t.numbers("p0_uz");
+  ASSERT_EQ(time.size(), 26u);
+  EXPECT_NEAR(time[16], 0.16, 1e-9);
+  EXPECT_NEAR(ux[16], 0.819, 0.02 * 0.819);  // CardioMechanics, within 2%
+  EXPECT_NEAR(ux[16], 0.8246, 1e-3);
+  EXPECT_LT(uz[25], -11);  // twisted the cohort's way, on time
+  EXPECT_NEAR(ux[25], 7.130, 0.05);
+  EXPECT_NEAR(uy[25], 0.100, 0.01);
+  EXPECT_NEAR(uz[25], -12.933, 0.05);
 }

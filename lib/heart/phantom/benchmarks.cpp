@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
+#include <string>
 #include <utility>
 
 #include "heart/core/error.h"
@@ -101,29 +103,14 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> arostica_fibre(const Eigen::Vector3d
   return {f, f.cross(s0).normalized()};
 }
 
-}  // namespace
-
-TaggedMesh arostica_ellipsoid(int n) {
-  using units::mm;
-  if (n < 1) fail_input("--resolution must be at least 1");
-  // Built with the long axis z (ellipsoid_shell's), then turned to the benchmark's x by the
-  // cyclic map (x, y, z) -> (z, x, y), a rotation.
-  Shell shell;
-  shell.endo = {25 * mm, 90 * mm, 90 * mm * 5 / 17};
-  shell.epi = {35 * mm, 97 * mm, 97 * mm * 5 / 20};
-  ShellMesh s = ellipsoid_shell(shell, 24 * n, 12 * n, 2 * n);
-  TaggedMesh out;
-  out.mesh = std::move(s.mesh);
-  Points p(3, out.mesh.points.cols());
-  p.row(0) = out.mesh.points.row(2);
-  p.row(1) = out.mesh.points.row(0);
-  p.row(2) = out.mesh.points.row(1);
-  out.mesh.points = p;
-  tag_shell(s, out);
+// The benchmark's fibres on out.mesh, the wall coordinate from the endocardial (0) and
+// epicardial (1) triangles.
+void put_arostica_fibres(TaggedMesh& out, const std::vector<Triangle>& endo,
+                         const std::vector<Triangle>& epi) {
   // The wall coordinate: Laplace with 0 on the endocardium, 1 on the epicardium.
   std::vector<std::pair<int, double>> dirichlet;
   std::vector<char> seen(out.mesh.points.cols(), 0);
-  for (const auto& [faces, value] : {std::pair{&s.endo, 0.0}, std::pair{&s.epi, 1.0}})
+  for (const auto& [faces, value] : {std::pair{&endo, 0.0}, std::pair{&epi, 1.0}})
     for (const auto& t : *faces)
       for (int a : t)
         if (!seen[a]) seen[a] = 1, dirichlet.emplace_back(a, value);
@@ -156,6 +143,81 @@ TaggedMesh arostica_ellipsoid(int n) {
   out.mesh.cell_data["sheet"] = std::move(sheet);
   out.mesh.cell_data["fibre_points"] = std::move(fibre_points);
   out.mesh.cell_data["sheet_points"] = std::move(sheet_points);
+}
+
+}  // namespace
+
+TaggedMesh arostica_ellipsoid(int n) {
+  using units::mm;
+  if (n < 1) fail_input("--resolution must be at least 1");
+  // Built with the long axis z (ellipsoid_shell's), then turned to the benchmark's x by the
+  // cyclic map (x, y, z) -> (z, x, y), a rotation.
+  Shell shell;
+  shell.endo = {25 * mm, 90 * mm, 90 * mm * 5 / 17};
+  shell.epi = {35 * mm, 97 * mm, 97 * mm * 5 / 20};
+  ShellMesh s = ellipsoid_shell(shell, 24 * n, 12 * n, 2 * n);
+  TaggedMesh out;
+  out.mesh = std::move(s.mesh);
+  Points p(3, out.mesh.points.cols());
+  p.row(0) = out.mesh.points.row(2);
+  p.row(1) = out.mesh.points.row(0);
+  p.row(2) = out.mesh.points.row(1);
+  out.mesh.points = p;
+  tag_shell(s, out);
+  put_arostica_fibres(out, s.endo, s.epi);
+  return out;
+}
+
+TaggedMesh arostica_ellipsoid(TetMesh mesh, const std::vector<Triangle>& triangles,
+                              const std::vector<int>& tags, const std::string& source) {
+  if (triangles.size() != tags.size())
+    fail_input("{}: {} triangles but {} tags", source, triangles.size(), tags.size());
+  TaggedMesh out;
+  out.mesh = std::move(mesh);
+  orient_positively(out.mesh.points, out.mesh.tets);
+  // The boundary faces that carry the benchmark's tags, turned outwards; any other face (an
+  // untagged one, or one inside the wall) would be a surface the problem does not define.
+  std::vector<Triangle> kept, by_tag[5];
+  std::vector<int> kept_tags;
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const int tag = tags[f];
+    if (tag != 1 && tag != 3 && tag != 4)
+      fail_input(
+          "{}: triangle {} has the tag {}; the benchmark's surfaces are 1 (endocardium), "
+          "3 (epicardium) and 4 (base)",
+          source, f + 1, tag);
+    kept.push_back(triangles[f]);
+    kept_tags.push_back(tag);
+  }
+  for (int tag : {1, 3, 4})
+    if (std::find(kept_tags.begin(), kept_tags.end(), tag) == kept_tags.end())
+      fail_input("{}: no triangle has the tag {} (1 endocardium, 3 epicardium, 4 base)", source,
+                 tag);
+  std::set<Triangle> boundary;
+  for (const auto& b : boundary_faces(out.mesh)) {
+    Triangle t = b.tri;
+    std::sort(t.begin(), t.end());
+    boundary.insert(t);
+  }
+  for (std::size_t f = 0; f < kept.size(); ++f) {
+    Triangle t = kept[f];
+    std::sort(t.begin(), t.end());
+    if (boundary.erase(t) == 0)
+      fail_input(
+          "{}: triangle {} (tag {}) is not a boundary face of the tetrahedra, or is there "
+          "twice",
+          source, f + 1, kept_tags[f]);
+  }
+  if (!boundary.empty())
+    fail_input(
+        "{}: {} boundary faces of the tetrahedra have no tagged triangle; the benchmark "
+        "needs every face on 1 (endocardium), 3 (epicardium) or 4 (base)",
+        source, boundary.size());
+  kept = outward(out.mesh, std::move(kept));
+  for (std::size_t f = 0; f < kept.size(); ++f) by_tag[kept_tags[f]].push_back(kept[f]);
+  out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
+  out.surfaces = extract_surface(out.mesh.points, kept, kept_tags);
+  put_arostica_fibres(out, by_tag[1], by_tag[3]);
   return out;
 }
 

@@ -2,6 +2,9 @@
 // Benchmark geometries the project verifies against.
 #include <Eigen/Core>
 
+#include <string>
+#include <vector>
+
 #include "heart/mesh/mesh.h"
 
 namespace heart::phantom {
@@ -42,6 +45,13 @@ TaggedMesh land_ellipsoid(int resolution, int layers = 0, bool mirrored = false,
 // s0 = e_mu x e_theta and `sheet` = f x s0, the in-wall cross-fibre direction that the law's
 // second family takes (the benchmark's n0). Surface tags 1 endocardium, 3 epicardium, 4 base.
 TaggedMesh arostica_ellipsoid(int resolution);
+// The same benchmark on a mesh of the ellipsoid made elsewhere (Gmsh: the cohort's codes ran on
+// the benchmark toolkit's, samples/verification/arostica_ellipsoid.geo makes one the same way):
+// the tetrahedra (turned positive) with every boundary face among `triangles`, tagged 1, 3 or 4
+// as above; the same fibres. InputError naming `source` for a tag outside those, a face that
+// is not on the boundary, or a boundary face without a tag.
+TaggedMesh arostica_ellipsoid(TetMesh mesh, const std::vector<Triangle>& triangles,
+                              const std::vector<int>& tags, const std::string& source);
 
 // Land et al. 2015, problem 1: the beam [0, 10] x [0, 1] x [0, 1] mm as a slab of `spacing`
 // with fibres along x. Surface tags: 1 the clamped face x = 0, 2 the pressurised bottom face
