@@ -154,6 +154,9 @@ TEST(GmshFiles, RefusesWhatItDoesNotRead) {
   expect_refused(
       write("node.msh", replaced(kMsh22, "9 4 2 7 21 10 30 40 50", "9 4 2 7 21 10 30 40 70")),
       "tetrahedron 2 uses node 70");
+  expect_refused(
+      write("inverted.msh", replaced(kMsh22, "9 4 2 7 21 10 30 40 50", "9 4 2 7 21 30 10 40 50")),
+      "1 inverted and 0 flat tetrahedra of 2 (the first: cell 1)");
   expect_refused(write("twice.msh", replaced(kMsh22, "20 1 0 0", "10 1 0 0")),
                  "node 10 appears twice");
   expect_refused(write("word.msh", replaced(kMsh22, "0.5 0.5 1", "0.5 x 1")), "line 10",

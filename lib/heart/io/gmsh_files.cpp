@@ -321,6 +321,7 @@ GmshMesh read_gmsh(const fs::path& path) {
     for (int k = 0; k < 4; ++k) t[k] = renumbered[index_of(r.tets[c][k], "tetrahedron", c)];
     out.mesh.tets.push_back(t);
   }
+  require_positive_tets(out.mesh, path.string(), "nodes in Gmsh's order (as it writes them)");
   out.mesh.cell_data["region"] = {1, true,
                                   std::vector<double>(r.tet_tags.begin(), r.tet_tags.end())};
   for (std::size_t f = 0; f < r.tris.size(); ++f) {

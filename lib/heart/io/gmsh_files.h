@@ -2,7 +2,8 @@
 // Gmsh meshes (.msh): formats 4.1 and 2.2, ASCII, linear tetrahedra with the triangles of the
 // physical surfaces, as `gmsh -3 file.geo -o file.msh` writes them (4.1 is Gmsh 4's default;
 // `-format msh22` the older). Points, lines and vertices are skipped; any other element type
-// (prisms, hexahedra, second-order cells) is an InputError naming it, as is a binary file.
+// (prisms, hexahedra, second-order cells) is an InputError naming it, as are a binary file
+// and inverted or flat tetrahedra (Gmsh writes them positive).
 //
 // Hand-written, not Gmsh's API: the reader needs only the nodes, the tetrahedra and the tagged
 // triangles, and libgmsh would bring the whole mesher (and its OpenCASCADE) to every build for

@@ -147,31 +147,6 @@ void check_indices(const auto& cells, Eigen::Index n_points, const fs::path& pat
                    n_points);
 }
 
-// Inverted or flat tetrahedra make every stage downstream (volumes, fibres, mechanics) wrong,
-// quietly: they are refused where the mesh comes in. Flat: a volume below 1e-12 of the cube of
-// its longest edge.
-void check_orientation(const TetMesh& mesh, const fs::path& path) {
-  std::size_t inverted = 0, flat = 0, first = 0;
-  for (std::size_t c = 0; c < mesh.tets.size(); ++c) {
-    const auto& t = mesh.tets[c];
-    const Eigen::Vector3d a = mesh.points.col(t[1]) - mesh.points.col(t[0]);
-    const Eigen::Vector3d b = mesh.points.col(t[2]) - mesh.points.col(t[0]);
-    const Eigen::Vector3d d = mesh.points.col(t[3]) - mesh.points.col(t[0]);
-    const double v6 = a.cross(b).dot(d);
-    const double edge =
-        std::max({a.norm(), b.norm(), d.norm(), (b - a).norm(), (d - a).norm(), (d - b).norm()});
-    const bool is_flat = std::abs(v6) <= 6e-12 * edge * edge * edge;
-    if (!is_flat && v6 > 0) continue;
-    if (inverted + flat == 0) first = c;
-    (is_flat ? flat : inverted)++;
-  }
-  if (inverted + flat > 0)
-    fail_input(
-        "{}: {} inverted and {} flat tetrahedra of {} (the first: cell {}); expected "
-        "positive volumes, points ordered as VTK_TETRA says",
-        path.string(), inverted, flat, mesh.tets.size(), first);
-}
-
 // The mesh value types from a VTK XML piece: points in metres, ids checked before they are
 // narrowed to int.
 Points points_of(const XmlPiece& p) {
@@ -229,7 +204,7 @@ TetMesh read_tet_mesh(const fs::path& path) {
     out.tets.push_back({ids[0], ids[1], ids[2], ids[3]});
   }
   if (out.tets.empty()) fail_input("{}: the mesh has no tetrahedra", path.string());
-  check_orientation(out, path);
+  require_positive_tets(out, path.string(), "points ordered as VTK_TETRA says");
   out.point_data = p.point_data;
   out.cell_data = p.cell_data;
   return out;

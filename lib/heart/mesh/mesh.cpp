@@ -1,6 +1,9 @@
 #include "heart/mesh/mesh.h"
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
+#include <cmath>
 
 #include "heart/core/error.h"
 #include "heart/core/units.h"
@@ -54,6 +57,32 @@ std::vector<Triangle> tagged_mesh_triangles(const SurfaceMesh& s, int tag, Eigen
     out.push_back(t);
   }
   return out;
+}
+
+// Inverted or flat tetrahedra make every stage downstream (volumes, fibres, mechanics) wrong,
+// quietly: they are refused where the mesh comes in. Flat: a volume below 1e-12 of the cube of
+// its longest edge.
+void require_positive_tets(const TetMesh& mesh, const std::string& source,
+                           const std::string& ordering) {
+  std::size_t inverted = 0, flat = 0, first = 0;
+  for (std::size_t c = 0; c < mesh.tets.size(); ++c) {
+    const auto& t = mesh.tets[c];
+    const Eigen::Vector3d a = mesh.points.col(t[1]) - mesh.points.col(t[0]);
+    const Eigen::Vector3d b = mesh.points.col(t[2]) - mesh.points.col(t[0]);
+    const Eigen::Vector3d d = mesh.points.col(t[3]) - mesh.points.col(t[0]);
+    const double v6 = a.cross(b).dot(d);
+    const double edge =
+        std::max({a.norm(), b.norm(), d.norm(), (b - a).norm(), (d - a).norm(), (d - b).norm()});
+    const bool is_flat = std::abs(v6) <= 6e-12 * edge * edge * edge;
+    if (!is_flat && v6 > 0) continue;
+    if (inverted + flat == 0) first = c;
+    (is_flat ? flat : inverted)++;
+  }
+  if (inverted + flat > 0)
+    fail_input(
+        "{}: {} inverted and {} flat tetrahedra of {} (the first: cell {}); expected "
+        "positive volumes, {}",
+        source, inverted, flat, mesh.tets.size(), first, ordering);
 }
 
 const DataArray& require_array(const ArrayMap& arrays, const std::string& name, int components,

@@ -39,6 +39,11 @@ struct SurfaceMesh {
 // The distinct node indices of a set of triangles, sorted.
 std::vector<int> unique_nodes(const std::vector<Triangle>& triangles);
 
+// InputError naming `source` unless every tetrahedron has a positive volume (flat: below 1e-12
+// of its longest edge cubed); `ordering` says which node order was expected.
+void require_positive_tets(const TetMesh& mesh, const std::string& source,
+                           const std::string& ordering);
+
 // The array `name` with the expected number of components and tuples; InputError naming
 // `source` and the array otherwise.
 const DataArray& require_array(const ArrayMap& arrays, const std::string& name, int components,
