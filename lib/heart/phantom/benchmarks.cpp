@@ -175,48 +175,40 @@ TaggedMesh arostica_ellipsoid(TetMesh mesh, const std::vector<Triangle>& triangl
   TaggedMesh out;
   out.mesh = std::move(mesh);
   orient_positively(out.mesh.points, out.mesh.tets);
-  // The boundary faces that carry the benchmark's tags, turned outwards; any other face (an
-  // untagged one, or one inside the wall) would be a surface the problem does not define.
-  std::vector<Triangle> kept, by_tag[5];
-  std::vector<int> kept_tags;
-  for (std::size_t f = 0; f < triangles.size(); ++f) {
-    const int tag = tags[f];
-    if (tag != 1 && tag != 3 && tag != 4)
+  // Every boundary face tagged with one of the benchmark's surfaces, and no other face: an
+  // untagged face, or one inside the wall, would be a surface the problem does not define.
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    if (tags[f] != 1 && tags[f] != 3 && tags[f] != 4)
       fail_input(
           "{}: triangle {} has the tag {}; the benchmark's surfaces are 1 (endocardium), "
           "3 (epicardium) and 4 (base)",
-          source, f + 1, tag);
-    kept.push_back(triangles[f]);
-    kept_tags.push_back(tag);
-  }
+          source, f + 1, tags[f]);
   for (int tag : {1, 3, 4})
-    if (std::find(kept_tags.begin(), kept_tags.end(), tag) == kept_tags.end())
+    if (std::find(tags.begin(), tags.end(), tag) == tags.end())
       fail_input("{}: no triangle has the tag {} (1 endocardium, 3 epicardium, 4 base)", source,
                  tag);
+  const auto key = [](Triangle t) {
+    std::sort(t.begin(), t.end());
+    return t;
+  };
   std::set<Triangle> boundary;
-  for (const auto& b : boundary_faces(out.mesh)) {
-    Triangle t = b.tri;
-    std::sort(t.begin(), t.end());
-    boundary.insert(t);
-  }
-  for (std::size_t f = 0; f < kept.size(); ++f) {
-    Triangle t = kept[f];
-    std::sort(t.begin(), t.end());
-    if (boundary.erase(t) == 0)
+  for (const auto& b : boundary_faces(out.mesh)) boundary.insert(key(b.tri));
+  for (std::size_t f = 0; f < triangles.size(); ++f)
+    if (boundary.erase(key(triangles[f])) == 0)
       fail_input(
           "{}: triangle {} (tag {}) is not a boundary face of the tetrahedra, or is there "
           "twice",
-          source, f + 1, kept_tags[f]);
-  }
+          source, f + 1, tags[f]);
   if (!boundary.empty())
     fail_input(
         "{}: {} boundary faces of the tetrahedra have no tagged triangle; the benchmark "
         "needs every face on 1 (endocardium), 3 (epicardium) or 4 (base)",
         source, boundary.size());
-  kept = outward(out.mesh, std::move(kept));
-  for (std::size_t f = 0; f < kept.size(); ++f) by_tag[kept_tags[f]].push_back(kept[f]);
+  const std::vector<Triangle> faces = outward(out.mesh, triangles);
+  std::vector<Triangle> by_tag[5];
+  for (std::size_t f = 0; f < faces.size(); ++f) by_tag[tags[f]].push_back(faces[f]);
   out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
-  out.surfaces = extract_surface(out.mesh.points, kept, kept_tags);
+  out.surfaces = extract_surface(out.mesh.points, faces, tags);
   put_arostica_fibres(out, by_tag[1], by_tag[3]);
   return out;
 }
