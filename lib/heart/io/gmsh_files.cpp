@@ -163,6 +163,15 @@ struct Reader {
     in.expect("$EndEntities");
   }
 
+  // A 4.1 $Nodes or $Elements header: blocks, items, smallest and largest tag; the blocks.
+  std::size_t section_header(const std::string& item, double limit, std::string_view key) {
+    const std::size_t blocks = in.count(("the " + item + " blocks").c_str(), limit, key, 8);
+    in.count(("the " + item + " count").c_str(), limit, key, 8);
+    in.integer(("the smallest " + item + " tag").c_str());
+    in.integer(("the largest " + item + " tag").c_str());
+    return blocks;
+  }
+
   void add_node(long long tag, const Eigen::Vector3d& x) {
     if (!node_index.emplace(tag, static_cast<int>(coords.size())).second)
       in.fail("node {} appears twice", tag);
@@ -184,10 +193,7 @@ struct Reader {
         add_node(tag, point());
       }
     } else {
-      const std::size_t blocks = in.count("the node blocks", limit, "points", 8);
-      in.count("the node count", limit, "points", 8);
-      in.integer("the smallest node tag");
-      in.integer("the largest node tag");
+      const std::size_t blocks = section_header("node", limit, "points");
       for (std::size_t b = 0; b < blocks; ++b) {
         const long long dim = in.integer("a node block's dimension");
         in.integer("a node block's entity");
@@ -239,10 +245,7 @@ struct Reader {
         element(type, tag);
       }
     } else {
-      const std::size_t blocks = in.count("the element blocks", limit, "cells", 8);
-      in.count("the element count", limit, "cells", 8);
-      in.integer("the smallest element tag");
-      in.integer("the largest element tag");
+      const std::size_t blocks = section_header("element", limit, "cells");
       for (std::size_t b = 0; b < blocks; ++b) {
         const long long dim = in.integer("an element block's dimension");
         const long long entity = in.integer("an element block's entity");
