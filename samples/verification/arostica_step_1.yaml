@@ -1,7 +1,8 @@
 # Arostica et al. 2025, "A software benchmark for cardiac elastodynamics" (CMAME 435, 117485),
 # the monoventricular problem, step 1: the active cycle (active stress and cavity pressure).
-# Mesh: heart-phantom --arostica-ellipsoid (the benchmark's frame: long axis x, apex at -x;
-# tags 1 endocardium, 3 epicardium, 4 base; cell fibre and sheet of the benchmark).
+# Mesh: heart-phantom --arostica-ellipsoid --gmsh on arostica_ellipsoid.geo's Gmsh mesh (or
+# --resolution N; the benchmark's frame: long axis x, apex at -x; tags 1 endocardium,
+# 3 epicardium, 4 base; cell fibre and sheet of the benchmark).
 # Every constant as the benchmark's tables give them (and svMultiPhysics' LV_HolzapfelOgden_active
 # and finsberg/cardiac_benchmark state them): Holzapfel-Ogden with its fibre terms in C and the
 # smoothed switch k = 100; the ST91 penalty kappa = 1e6 Pa; Kelvin-Voigt eta = 100 Pa s on E;
