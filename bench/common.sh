@@ -1,6 +1,8 @@
 # Sourced by the bench scripts: strict mode, the checkout ($root) and its tools ($bin), a
 # scratch directory ($work) removed on exit.
 set -euo pipefail
+# As Makefile.pipeline runs the tools: OpenBLAS's idle threads sleep at once (docs/beat_time.md).
+export OPENBLAS_THREAD_TIMEOUT=${OPENBLAS_THREAD_TIMEOUT:-4}
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 bin="$root/build/tools"
 work=$(mktemp -d)

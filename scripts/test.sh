@@ -19,4 +19,7 @@ mkdir -p Testing/Temporary
 # A sanitizer's report fails the test: halt_on_error is UBSan's default here
 # (-fno-sanitize-recover) and ASan's.
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1} UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
+# OpenBLAS's idle threads sleep at once instead of spinning on the cores the tests use
+# (read when OpenBLAS loads; README, Benchmarks).
+export OPENBLAS_THREAD_TIMEOUT=${OPENBLAS_THREAD_TIMEOUT:-4}
 ctest -j "$(nproc)" --output-on-failure "${label[@]}"
