@@ -44,8 +44,8 @@ class Words {
     return std::string_view(buf_).substr(start_, pos_ - start_);
   }
 
-  void expect(std::string_view keyword) {
-    const std::string_view w = word(keyword.data());
+  void expect(const char* keyword) {
+    const std::string_view w = word(keyword);
     if (w != keyword) fail("expected {}, found '{}'", keyword, w);
   }
 
@@ -166,7 +166,7 @@ struct Reader {
   // A 4.1 $Nodes or $Elements header: blocks, items, smallest and largest tag; the blocks.
   std::size_t section_header(const std::string& item, double limit, std::string_view key) {
     const std::size_t blocks = in.count(("the " + item + " blocks").c_str(), limit, key, 8);
-    in.count(("the " + item + " count").c_str(), limit, key, 8);
+    in.count(("the " + item + " count").c_str(), limit, key, 4);
     in.integer(("the smallest " + item + " tag").c_str());
     in.integer(("the largest " + item + " tag").c_str());
     return blocks;
@@ -250,7 +250,8 @@ struct Reader {
         const long long dim = in.integer("an element block's dimension");
         const long long entity = in.integer("an element block's entity");
         const long long type = element_type();
-        const std::size_t n = in.count("an element block's elements", limit, "cells", 8);
+        // A point element's line is its tag and one node: 4 characters at least.
+        const std::size_t n = in.count("an element block's elements", limit, "cells", 4);
         if (dim < 0 || dim > 3) in.fail("an element block of dimension {}", dim);
         const auto p = physical[dim].find(entity);
         const int tag = p == physical[dim].end() ? 0 : p->second;
