@@ -309,22 +309,22 @@ GmshMesh read_gmsh(const fs::path& path) {
       fail_input("{}: {} {} uses node {}, which is not in $Nodes", path.string(), what, e + 1, tag);
     return it->second;
   };
+  GmshMesh out;
+  out.mesh.tets.resize(r.tets.size());
   std::vector<int> renumbered(r.coords.size(), -1);
   for (std::size_t c = 0; c < r.tets.size(); ++c)
-    for (long long v : r.tets[c]) renumbered[index_of(v, "tetrahedron", c)] = 0;
-  GmshMesh out;
+    for (int k = 0; k < 4; ++k) {
+      out.mesh.tets[c][k] = index_of(r.tets[c][k], "tetrahedron", c);
+      renumbered[out.mesh.tets[c][k]] = 0;
+    }
   int used = 0;
   for (int& k : renumbered)
     if (k == 0) k = used++;
   out.mesh.points.resize(3, used);
   for (std::size_t i = 0; i < r.coords.size(); ++i)
     if (renumbered[i] >= 0) out.mesh.points.col(renumbered[i]) = r.coords[i];
-  out.mesh.tets.reserve(r.tets.size());
-  for (std::size_t c = 0; c < r.tets.size(); ++c) {
-    Tetrahedron t;
-    for (int k = 0; k < 4; ++k) t[k] = renumbered[index_of(r.tets[c][k], "tetrahedron", c)];
-    out.mesh.tets.push_back(t);
-  }
+  for (auto& t : out.mesh.tets)
+    for (int& v : t) v = renumbered[v];
   require_positive_tets(out.mesh, path.string(), "nodes in Gmsh's order (as it writes them)");
   out.mesh.cell_data["region"] = {1, true,
                                   std::vector<double>(r.tet_tags.begin(), r.tet_tags.end())};

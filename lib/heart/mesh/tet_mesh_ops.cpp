@@ -254,15 +254,21 @@ SurfaceMesh extract_surface(const Points& mesh_points, const std::vector<Triangl
   return s;
 }
 
-std::vector<Triangle> outward(const TetMesh& mesh, std::vector<Triangle> triangles) {
-  auto sorted = [](Triangle t) {
-    std::sort(t.begin(), t.end());
-    return t;
-  };
+Triangle sorted_nodes(Triangle t) {
+  std::sort(t.begin(), t.end());
+  return t;
+}
+
+std::map<Triangle, Triangle> boundary_by_nodes(const TetMesh& mesh) {
   std::map<Triangle, Triangle> boundary;
-  for (const auto& f : boundary_faces(mesh)) boundary[sorted(f.tri)] = f.tri;
+  for (const auto& f : boundary_faces(mesh)) boundary[sorted_nodes(f.tri)] = f.tri;
+  return boundary;
+}
+
+std::vector<Triangle> outward(const TetMesh& mesh, std::vector<Triangle> triangles) {
+  const std::map<Triangle, Triangle> boundary = boundary_by_nodes(mesh);
   for (auto& t : triangles) {
-    auto it = boundary.find(sorted(t));
+    auto it = boundary.find(sorted_nodes(t));
     if (it != boundary.end()) t = it->second;
   }
   return triangles;

@@ -1,5 +1,6 @@
 #pragma once
 // Small geometric operations on tetrahedral meshes shared by the stages.
+#include <map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,6 +52,10 @@ struct NodeAreas {
   std::vector<Eigen::Vector3d> normal;  // unit
 };
 NodeAreas node_areas(const TetMesh& mesh, const std::vector<Triangle>& triangles);
+// The triangle's nodes in increasing order: the key of a face whatever its winding.
+Triangle sorted_nodes(Triangle t);
+// The mesh's boundary faces by their sorted nodes, each wound with its normal out of the mesh.
+std::map<Triangle, Triangle> boundary_by_nodes(const TetMesh& mesh);
 // The triangles wound with their normal out of the mesh, those on its boundary; the rest as
 // they are.
 std::vector<Triangle> outward(const TetMesh& mesh, std::vector<Triangle> triangles);

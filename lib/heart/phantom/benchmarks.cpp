@@ -4,7 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <set>
+#include <map>
 #include <string>
 #include <utility>
 
@@ -187,24 +187,26 @@ TaggedMesh arostica_ellipsoid(TetMesh mesh, const std::vector<Triangle>& triangl
     if (std::find(tags.begin(), tags.end(), tag) == tags.end())
       fail_input("{}: no triangle has the tag {} (1 endocardium, 3 epicardium, 4 base)", source,
                  tag);
-  const auto key = [](Triangle t) {
-    std::sort(t.begin(), t.end());
-    return t;
-  };
-  std::set<Triangle> boundary;
-  for (const auto& b : boundary_faces(out.mesh)) boundary.insert(key(b.tri));
-  for (std::size_t f = 0; f < triangles.size(); ++f)
-    if (boundary.erase(key(triangles[f])) == 0)
+  // Each triangle wound outwards as its boundary face; a face claimed twice, or not on the
+  // boundary, is refused, and so is a boundary face left without a tag.
+  std::map<Triangle, Triangle> boundary = boundary_by_nodes(out.mesh);
+  std::vector<Triangle> faces;
+  faces.reserve(triangles.size());
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    const auto it = boundary.find(sorted_nodes(triangles[f]));
+    if (it == boundary.end())
       fail_input(
           "{}: triangle {} (tag {}) is not a boundary face of the tetrahedra, or is there "
           "twice",
           source, f + 1, tags[f]);
+    faces.push_back(it->second);
+    boundary.erase(it);
+  }
   if (!boundary.empty())
     fail_input(
         "{}: {} boundary faces of the tetrahedra have no tagged triangle; the benchmark "
         "needs every face on 1 (endocardium), 3 (epicardium) or 4 (base)",
         source, boundary.size());
-  const std::vector<Triangle> faces = outward(out.mesh, triangles);
   std::vector<Triangle> by_tag[5];
   for (std::size_t f = 0; f < faces.size(); ++f) by_tag[tags[f]].push_back(faces[f]);
   out.mesh.cell_data["region"] = {1, true, std::vector<double>(out.mesh.tets.size(), 1.0)};
