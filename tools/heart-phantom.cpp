@@ -147,15 +147,14 @@ int main(int argc, char** argv) {
     if (land || beam || arostica) {
       if (surfaces.empty())
         fail_input("--land-ellipsoid, --arostica-ellipsoid and --land-beam need --surfaces");
-      const auto m = land       ? phantom::land_ellipsoid(resolution, wall_layers, mirrored)
-                     : arostica && !gmsh.empty()
-                         ? [&] {
-                             auto g = io::read_gmsh(gmsh);
-                             return phantom::arostica_ellipsoid(std::move(g.mesh), g.triangles,
-                                                                g.triangle_tags, gmsh);
-                           }()
-                     : arostica ? phantom::arostica_ellipsoid(resolution)
-                                : phantom::land_beam(beam_spacing_mm * units::mm);
+      const auto benchmark = [&]() -> phantom::TaggedMesh {
+        if (land) return phantom::land_ellipsoid(resolution, wall_layers, mirrored);
+        if (!arostica) return phantom::land_beam(beam_spacing_mm * units::mm);
+        if (gmsh.empty()) return phantom::arostica_ellipsoid(resolution);
+        auto g = io::read_gmsh(gmsh);
+        return phantom::arostica_ellipsoid(std::move(g.mesh), g.triangles, g.triangle_tags, gmsh);
+      };
+      const phantom::TaggedMesh m = benchmark();
       io::write_tet_mesh(out.add(output), m.mesh);
       io::write_surface(out.add(surfaces), m.surfaces);
       spdlog::info("{}: {} tetrahedra, {} points",
