@@ -8,8 +8,8 @@ import numpy as np
 from heartcal_vtu import read_vtu
 
 
-def land_mesh(path):
-    points, cells, _ = read_vtu(path)  # mm, as every heartcal file
+def tet_mesh(points, cells):
+    """A dolfin mesh of the points and tetrahedra, cell i the file's cell i."""
     mesh = df.Mesh()
     ed = df.MeshEditor()
     ed.open(mesh, "tetrahedron", 3, 3)
@@ -20,6 +20,12 @@ def land_mesh(path):
     for i, c in enumerate(cells):
         ed.add_cell(i, np.array(c, dtype=np.uintp))
     ed.close()
+    return mesh
+
+
+def land_mesh(path):
+    points, cells, _ = read_vtu(path)  # mm, as every heartcal file
+    mesh = tet_mesh(points, cells)
     mesh.init(2, 3)
     markers = df.MeshFunction("size_t", mesh, 2, 0)
     for f in df.facets(mesh):
