@@ -11,7 +11,9 @@ S_v = eta dE/dt; consistent mass; Robin springs and dashpots as surface integral
 normal, base in all directions); the endocardial follower pressure and the fibre stress
 S_a = tau f0 (x) f0 from the benchmark's ODEs (RK4 at 10 us); BDF2 in time (backward Euler on
 the first step), as heartcal's --dynamic. SI inside. Prints time and the displacements of
-p0 and p1 in mm (the CSV columns of heart-simulate --dynamic).
+p0 and p1 in mm (the CSV columns of heart-simulate --dynamic). The constants are the
+benchmark's, stated here again rather than read from the problem files, so that a misread
+key there shows up as a difference.
 
   gmsh -3 -setnumber h 5 samples/verification/arostica_ellipsoid.geo -o lv.msh
   heart-phantom --arostica-ellipsoid --gmsh lv.msh -o lv.vtu --surfaces lv_surfaces.vtp
@@ -24,7 +26,7 @@ import sys
 import dolfin as df
 import numpy as np
 
-from fenics_land_mesh import tet_mesh
+from fenics_land_mesh import newton_by_mumps, tet_mesh
 from heartcal_vtu import read_arrays
 
 args = argparse.ArgumentParser(description=__doc__.split("\n")[0])
@@ -33,7 +35,8 @@ args.add_argument("mesh")
 args.add_argument("surfaces")
 args.add_argument("--dt", type=float, default=1e-3, help="time step, s")
 args.add_argument("--until", type=float, default=1.0, help="end time, s")
-args.add_argument("--output", type=float, default=1e-2, help="output interval, s")
+args.add_argument("--output", type=float, default=1e-2,
+                  help="output interval, s (every round(output / dt) steps)")
 args.add_argument("--degree", type=int, default=4, help="quadrature degree")
 args.add_argument("--normal", choices=["facet", "exact"], default="facet",
                   help="the epicardial springs' direction: the mesh's facet normal, or the "
@@ -141,12 +144,7 @@ R += df.inner(1e5 * u + 5e3 * vel, du) * ds(4)
 R += pressure * df.inner(J * df.inv(F).T * N, du) * ds(1)
 Jac = df.derivative(R, w)
 solver = df.NonlinearVariationalSolver(df.NonlinearVariationalProblem(R, w, [], Jac))
-prm = solver.parameters["newton_solver"]
-prm["linear_solver"] = "mumps"
-prm["relative_tolerance"] = 1e-9
-prm["absolute_tolerance"] = 1e-10
-prm["maximum_iterations"] = 25
-prm["error_on_nonconvergence"] = True
+newton_by_mumps(solver.parameters["newton_solver"], rtol=1e-9, atol=1e-10, iterations=25)
 df.set_log_level(df.LogLevel.WARNING)
 
 
@@ -209,7 +207,7 @@ for n in range(1, steps + 1):
     t = n * dt
     tau.assign(tau_of(t))
     pressure.assign(pressure_of(t))
-    its, ok = solver.solve()
+    its, _ = solver.solve()
     newton_total += its
     # the velocity at t_n+1 by the same rate formula, for the next step's acceleration
     vel_vals = (float(c0) * w.vector() + float(c1) * w_n.vector() + float(c2) * w_nn.vector()) / dt

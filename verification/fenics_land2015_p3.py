@@ -21,7 +21,7 @@ import argparse
 import dolfin as df
 import numpy as np
 
-from fenics_land_mesh import land_mesh, taylor_hood
+from fenics_land_mesh import land_mesh, newton_by_mumps, taylor_hood
 
 args = argparse.ArgumentParser(description=__doc__.split("\n")[0])
 args.add_argument("mesh")
@@ -94,11 +94,7 @@ if args.snes:  # PETSc's Newton with a backtracking line search
     prm["line_search"] = "bt"
 else:
     prm = solver.parameters["newton_solver"]
-prm["linear_solver"] = "mumps"
-prm["relative_tolerance"] = 1e-10
-prm["absolute_tolerance"] = 1e-9
-prm["maximum_iterations"] = 30
-prm["error_on_nonconvergence"] = True
+newton_by_mumps(prm)
 
 endo = np.array([0.0, 0.0, -17.0])
 epi = np.array([0.0, 0.0, -20.0])

@@ -1,7 +1,8 @@
-"""The Land 2015 ellipsoid of a heartcal .vtu as a dolfin mesh with facet markers (needs
-python3-dolfin): 4 the base plane z = 5 mm, 1 the endocardium (boundary facets whose
-midpoint lies inside the mid-wall ellipsoid r_s = 8.5, r_l = 18.5 mm), and the
-Taylor-Hood space the reference scripts solve in. Units: mm."""
+"""What the FEniCS reference scripts share (needs python3-dolfin): a dolfin mesh of heartcal's
+points and tetrahedra, the Land 2015 ellipsoid of a heartcal .vtu with facet markers (4 the
+base plane z = 5 mm, 1 the endocardium: boundary facets whose midpoint lies inside the
+mid-wall ellipsoid r_s = 8.5, r_l = 18.5 mm) and the Taylor-Hood space the Land scripts solve
+in (units: mm), and the Newton settings."""
 import dolfin as df
 import numpy as np
 
@@ -50,3 +51,13 @@ def taylor_hood(mesh, markers):
     v, _ = df.TestFunctions(W)
     bc = df.DirichletBC(W.sub(0), df.Constant((0, 0, 0)), markers, 4)
     return W, w, u, p, v, bc
+
+
+def newton_by_mumps(prm, rtol=1e-10, atol=1e-9, iterations=30):
+    """The reference scripts' Newton settings on a dolfin solver's parameters: MUMPS for the
+    linear solves, the tolerances, and an error when it does not converge."""
+    prm["linear_solver"] = "mumps"
+    prm["relative_tolerance"] = rtol
+    prm["absolute_tolerance"] = atol
+    prm["maximum_iterations"] = iterations
+    prm["error_on_nonconvergence"] = True
