@@ -52,6 +52,8 @@ cells = mesh.num_cells()
 surf = read_arrays(args.surfaces)
 ids = surf["mesh_point_id"]
 tri = ids[surf["connectivity"].reshape(-1, 3)]
+if len(tri) != len(surf["tag"]):
+    sys.exit(f"{args.surfaces}: {len(tri)} triangles, {len(surf['tag'])} tags")
 tag_of = {tuple(sorted(t)): int(g) for t, g in zip(tri, surf["tag"])}
 mesh.init(2, 0)
 markers = df.MeshFunction("size_t", mesh, 2, 0)

@@ -10,7 +10,8 @@ _TYPES = {"Float64": np.float64, "Int64": np.int64, "Int32": np.int32, "UInt8": 
 
 def read_arrays(path):
     """Every data array of a VTK XML file with zlib-compressed appended data, as heartcal
-    writes them (meshio 5.0 stops at their FieldData), by name, flat."""
+    writes them (meshio 5.0 stops at their FieldData), by name, flat. Of two arrays of one
+    name the later is kept: a .vtp's `connectivity` is its Polys', after the empty Verts'."""
     raw = open(path, "rb").read()
     head, _, rest = raw.partition(b'<AppendedData encoding="raw">')
     data = rest[rest.index(b"_") + 1:]
