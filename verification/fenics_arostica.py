@@ -98,13 +98,17 @@ def rate(y, y_n, y_nn):
 
 
 I = df.Identity(3)
+
+
+def green(v):
+    Fv = I + df.grad(v)
+    return 0.5 * (Fv.T * Fv - I)
+
+
 F = I + df.grad(u)
 J = df.det(F)
 C = F.T * F
-E = 0.5 * (C - I)
 u_n, u_nn = df.split(w_n)[0], df.split(w_nn)[0]
-E_n = 0.5 * ((I + df.grad(u_n)).T * (I + df.grad(u_n)) - I)
-E_nn = 0.5 * ((I + df.grad(u_nn)).T * (I + df.grad(u_nn)) - I)
 vel = rate(u, u_n, u_nn)
 acc = rate(vel, df.split(v_n)[0], df.split(v_nn)[0])
 
@@ -131,7 +135,7 @@ dx = df.dx(metadata=md)
 ds = df.Measure("ds", domain=mesh, subdomain_data=markers, metadata={"quadrature_degree": 4})
 energy = (psi + p * J - Ustar + tau / 2 * (I4f - 1)) * dx
 R = df.derivative(energy, w, test)
-Edot = rate(E, E_n, E_nn)
+Edot = rate(green(u), green(u_n), green(u_nn))
 R += df.inner(F * (eta * Edot), df.grad(du)) * dx
 R += rho * df.inner(acc, du) * dx
 N = df.FacetNormal(mesh)
